@@ -93,5 +93,24 @@ TEST(TrackCli, BadInputExitsWithTwoAndOneMessage) {
   EXPECT_NE(none.err.find("robots"), std::string::npos);
 }
 
+TEST(TrackCli, RenderWritesTheMatchAsNumberedFrames) {
+  // `beams render --frames` (the motion layers of workbench/render/motion_layers.h): one
+  // frame every 1/fps s of the 90 s match, 0..90 s at 0.05 fps = 5 frames.
+  const std::string dir = ScratchDir("frames") + "/match";
+  const CliResult r = RunBeams({"render", SourcePath("scenes/match.json"), "--frames", dir, "--fps", "0.05", "--size",
+                                "640x440", "--turns", "1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (int k = 0; k < 5; ++k) {
+    const std::string png = ReadText(dir + "/frame_0000" + std::to_string(k) + ".png");
+    ASSERT_GT(png.size(), 8u) << k;
+    EXPECT_EQ(png.substr(1, 3), "PNG") << k;
+  }
+  EXPECT_TRUE(ReadText(dir + "/frame_00005.png").empty());
+  // a scene whose robots stand still has no run to show.
+  const CliResult still = RunBeams({"render", SourcePath("scenes/eurobot.json"), "--frames", dir});
+  EXPECT_EQ(still.exit_code, 2);
+  EXPECT_NE(still.err.find("--frames"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace beams::testing
