@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/grid.h"
 #include "engine/optics.h"
 #include "engine/pose.h"
 #include "engine/units.h"
@@ -15,10 +16,6 @@ namespace {
 constexpr int kTableSize = 8192;
 // the most beacons one cell handles without allocating.
 constexpr int kMaxCellBeacons = 64;
-
-int CellsAlong(double length_m, double cell_m) {
-  return std::max(1, static_cast<int>(std::ceil(length_m / cell_m - 1e-9)));
-}
 
 }  // namespace
 
@@ -45,8 +42,8 @@ PrecisionMapOptions PrecisionMapOptionsFrom(const SceneDef& scene) {
 
 PrecisionEvaluator::PrecisionEvaluator(const SceneDef& scene, const PrecisionMapOptions& options)
     : options_(options) {
-  nx_ = CellsAlong(scene.table.width_m, options.cell_m);
-  ny_ = CellsAlong(scene.table.height_m, options.cell_m);
+  nx_ = static_cast<int>(GridCellsAlong(scene.table.width_m, options.cell_m));
+  ny_ = static_cast<int>(GridCellsAlong(scene.table.height_m, options.cell_m));
   separation_rad_ = SeparationAngle_rad(scene.sensor);
   SceneDef model = scene;
   model.positioning.bearing_sigma_rad = options.bearing_sigma_rad;

@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 
+#include "engine/grid.h"
 #include "engine/json_reader.h"
 #include "engine/placement.h"
 #include "engine/trajectory.h"
@@ -301,8 +302,8 @@ void ParseTop(const nlohmann::json& doc, SceneDef* s) {
   const double seed = r.Number("seed", 1.0, 0.0, 9007199254740992.0);
   s->seed = static_cast<uint64_t>(seed);
   JsonReader table = r.Object("table");
-  s->table.width_m = table.PositiveNumber("width_m", s->table.width_m);
-  s->table.height_m = table.PositiveNumber("height_m", s->table.height_m);
+  s->table.width_m = table.Number("width_m", s->table.width_m, kMinTable_m, kMaxTable_m);
+  s->table.height_m = table.Number("height_m", s->table.height_m, kMinTable_m, kMaxTable_m);
   table.Finish();
   ParseSensor(r.Object("sensor"), &s->sensor);
 
@@ -337,6 +338,12 @@ void ParseTop(const nlohmann::json& doc, SceneDef* s) {
   ParseRender(r.Object("render"), &s->render);
   ParsePositioning(r.Object("positioning"), &s->positioning);
   ParsePlacement(r.Object("placement"), &s->placement);
+  // the map and search grids over this table stay within kMaxGridCells.
+  std::string why;
+  if (!GridFits(s->table.width_m, s->table.height_m, s->positioning.grid_m, &why))
+    throw JsonError{"positioning.grid_mm", "a grid of at most " + std::to_string(kMaxGridCells) + " cells", why};
+  if (!GridFits(s->table.width_m, s->table.height_m, s->placement.search_grid_m, &why))
+    throw JsonError{"placement.search_grid_mm", "a grid of at most " + std::to_string(kMaxGridCells) + " cells", why};
   const std::vector<nlohmann::json> reflectors = r.Array("reflectors");
   for (size_t i = 0; i < reflectors.size(); ++i)
     s->reflectors.push_back(ParseReflector(JsonReader(reflectors[i], "reflectors[" + std::to_string(i) + "]"), static_cast<int>(i)));

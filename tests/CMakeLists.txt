@@ -10,6 +10,7 @@ add_executable(beams_engine_tests
   engine_code_test.cpp
   engine_decoder_test.cpp
   engine_ekf_test.cpp
+  engine_grid_test.cpp
   engine_odometry_test.cpp
   engine_optics_test.cpp
   engine_placement_test.cpp

@@ -191,6 +191,20 @@ TEST(Scene, TooManyBeaconsAreRefusedUpFront) {
   EXPECT_NE(m.find("beacons: expected at most 1000 beacons, found 1001"), std::string::npos) << m;
 }
 
+TEST(Scene, AbsurdTablesAndGridsAreRefusedUpFront) {
+  // a 1e6 m table, and a 0.1 mm map over the 3 m x 2 m table (6e8 cells, 15 GB).
+  std::string m = Refusal(R"({"table": {"width_m": 1e6, "height_m": 2}, "beacons": [{"x_m": 0, "y_m": 0}]})");
+  EXPECT_NE(m.find("table.width_m: expected a number in [0.1, 1000], found 1e+06"), std::string::npos) << m;
+  m = Refusal(R"({"positioning": {"grid_mm": 0.1}, "beacons": [{"x_m": 0, "y_m": 0}]})");
+  EXPECT_NE(m.find("positioning.grid_mm: expected a grid of at most 10000000 cells"), std::string::npos) << m;
+  EXPECT_NE(m.find("30000 x 20000"), std::string::npos) << m;
+  // a 1 km table searched on the default 50 mm grid: 20000 x 40 = 8e5 cells is fine, 5 mm is not.
+  m = Refusal(R"({"table": {"width_m": 1000, "height_m": 2}, "placement": {"search_grid_mm": 5},
+                  "positioning": {"grid_mm": 1000}, "beacons": [{"x_m": 0, "y_m": 0}]})");
+  EXPECT_NE(m.find("placement.search_grid_mm"), std::string::npos) << m;
+  EXPECT_TRUE(ParseScene(R"({"positioning": {"grid_mm": 1}, "beacons": [{"x_m": 0, "y_m": 0}]})", "ok.json").ok);
+}
+
 TEST(Scene, UnreadableFile) {
   const SceneLoadResult r = LoadScene("/nonexistent/scene.json");
   EXPECT_FALSE(r.ok);

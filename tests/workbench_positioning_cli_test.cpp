@@ -101,6 +101,12 @@ TEST(PositioningCli, MapBadInputLeavesNoFile) {
   const CliResult grid = RunBeams({"map", SourcePath("scenes/eurobot.json"), "--grid-mm", "0", "-o", dir + "/m.csv"});
   EXPECT_EQ(grid.exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(dir + "/m.csv"));
+  // a 0.1 mm map of the table (6e8 cells, 15 GB) is refused before any work, not run out of memory.
+  const CliResult huge = RunBeams({"map", SourcePath("scenes/eurobot.json"), "--grid-mm", "0.1", "-o", dir + "/h.csv"});
+  EXPECT_EQ(huge.exit_code, 2);
+  EXPECT_NE(huge.err.find("--grid-mm: a 0.1 mm grid over the 3 m x 2 m table has 30000 x 20000"), std::string::npos)
+      << huge.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/h.csv"));
   std::filesystem::remove_all(dir);
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/grid.h"
 #include "engine/precision_map.h"
 #include "engine/units.h"
 #include "workbench/cli_common.h"
@@ -70,6 +71,7 @@ int RunMap(const MapOptions& opt) {
   if (opt.sigma_deg >= 0.0) o.bearing_sigma_rad = DegToRad(opt.sigma_deg);
   std::string why;
   if (!o.Validate(&why)) throw InputError("map options: " + why);
+  if (!GridFits(scene.table.width_m, scene.table.height_m, o.cell_m, &why)) throw InputError("--grid-mm: " + why);
   const PrecisionMap map = ComputePrecisionMap(scene, o);
   if (!opt.out_path.empty()) {
     const bool json = opt.out_path.size() > 5 && opt.out_path.ends_with(".json");
