@@ -35,9 +35,11 @@ fuzz: deps
 	@cmake --build build-fuzz -j $(JOBS)
 	./scripts/run-fuzzers build-fuzz $(FUZZ_SECONDS)
 
-# the unit suite under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/).
+# the unit suite under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/; -O1 -g1
+# and no benchmarks, to keep the build short; leaks off: VTK and Mesa keep theirs).
 sanitize: deps
-	@cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBEAMS_SANITIZE=ON $(CMAKE_FLAGS) \
+	@cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+	  -DBEAMS_SANITIZE=ON -DBEAMS_BENCH=OFF $(CMAKE_FLAGS) \
 	  > build-asan.configure.log 2>&1 || (cat build-asan.configure.log; exit 1)
 	@cmake --build build-asan -j $(JOBS)
 	cd build-asan && ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
