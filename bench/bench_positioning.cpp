@@ -1,7 +1,8 @@
 // Speed targets of positioning (issue 3): BM_Total (ToTal, position + reliability +
 // heading, <= 50 ns per call), BM_PoseLeastSquares (4 bearings, consensus + LM + covariance),
-// BM_PrecisionMap (300 x 200 map on one core, <= 20 ms) and BM_Optimize (3 beacons on the
-// EUROBOT band, p95 objective, <= 10 s).
+// BM_PrecisionMap (300 x 200 map on one core, <= 20 ms; BM_PrecisionMapExact, and the table
+// building BM_PrecisionEvaluator and BM_CodeVarianceTable of the "exact" model) and
+// BM_Optimize (3 beacons on the EUROBOT band, p95 objective, <= 10 s).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -9,6 +10,7 @@
 #include "engine/placement.h"
 #include "engine/pose.h"
 #include "engine/precision_map.h"
+#include "engine/statistics.h"
 #include "engine/total.h"
 #include "engine/units.h"
 
@@ -63,8 +65,10 @@ void BM_PoseLeastSquares(benchmark::State& state) {
 }
 BENCHMARK(BM_PoseLeastSquares)->Unit(benchmark::kMicrosecond);
 
-void BM_PrecisionMap(benchmark::State& state) {
-  const SceneDef scene = DefaultScene();
+// the map of the EUROBOT default under a bearing-variance model: the per-cell cost.
+void PrecisionMapOf(benchmark::State& state, BearingVarianceModel model) {
+  SceneDef scene = DefaultScene();
+  scene.positioning.bearing_variance = model;
   const PrecisionEvaluator eval(scene, PrecisionMapOptions{});
   std::vector<Eigen::Vector2d> beacons;
   for (const BeaconDef& b : scene.beacons) beacons.push_back(b.pos_m);
@@ -75,7 +79,32 @@ void BM_PrecisionMap(benchmark::State& state) {
   }
   state.SetLabel(std::to_string(map.nx) + " x " + std::to_string(map.ny) + " cells");
 }
+void BM_PrecisionMap(benchmark::State& state) { PrecisionMapOf(state, BearingVarianceModel::kBound); }
+void BM_PrecisionMapExact(benchmark::State& state) { PrecisionMapOf(state, BearingVarianceModel::kExact); }
 BENCHMARK(BM_PrecisionMap)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PrecisionMapExact)->Unit(benchmark::kMillisecond);
+
+// the evaluator's per-beacon tables against distance (once per map): 0 bound, 1 exact (the
+// code tables behind the exact model are built on first use and shared, see BM_CodeVarianceTable).
+void BM_PrecisionEvaluator(benchmark::State& state) {
+  SceneDef scene = DefaultScene();
+  scene.positioning.bearing_variance = state.range(0) ? BearingVarianceModel::kExact : BearingVarianceModel::kBound;
+  for (auto _ : state) {
+    const PrecisionEvaluator eval(scene, PrecisionMapOptions{});
+    benchmark::DoNotOptimize(eval.beacons());
+  }
+}
+BENCHMARK(BM_PrecisionEvaluator)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// one code's table of var(Phi_b) against the window (C2, AND hypothesis).
+void BM_CodeVarianceTable(benchmark::State& state) {
+  const Code code = FamilyCode(2, 5);
+  for (auto _ : state) {
+    const CodeVarianceTable table(code, 0.56);
+    benchmark::DoNotOptimize(table.Variance_bits2(30.0));
+  }
+}
+BENCHMARK(BM_CodeVarianceTable)->Unit(benchmark::kMillisecond);
 
 void BM_Optimize(benchmark::State& state) {
   const SceneDef scene = DefaultScene();

@@ -3,8 +3,9 @@
 // of all beacon triples (engine/total.h); a bearing that does not fit (a ghost or a
 // mis-decoded beacon) is rejected by a consensus over the triples and a sigma gate. The
 // covariance is the linearisation (J^T W J)^-1 with W = diag(1 / sigma_i^2), where the
-// per-bearing variance comes from the code's bound p0 phi0^2 / 6 (eq. 22) plus the natural
-// noise (engine/statistics.h BearingVariance_rad2), or from the scene. The error ellipse
+// per-bearing variance comes from the code (the bound p0 phi0^2 / 6 of eq. 22 or the exact
+// phase average under the receiver, positioning.bearing_variance) plus the natural noise
+// (engine/statistics.h BearingVariance_rad2), or from the scene. The error ellipse
 // of the position block has k-sigma semi-axes k sqrt(lambda) along the eigenvectors.
 #pragma once
 

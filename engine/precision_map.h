@@ -3,9 +3,10 @@
 // usable beacon is summed in closed form (3x3: x, y, heading); a beacon is usable when it
 // is in range (engine/optics.h HalfWindow_rad > 0) and its window does not merge with
 // another beacon's (code collision: angular separation under the sum of the half windows
-// plus the decoder's separation timeout). The per-bearing variance is the code's bound
-// p0 phi0^2 / 6 (eq. 22) plus the natural noise (engine/statistics.h BearingVariance_rad2),
-// or the scene's fixed sigma (positioning.bearing_sigma_deg).
+// plus the decoder's separation timeout). The per-bearing variance is the scene's model
+// (engine/statistics.h BearingVariance_rad2: the code's bound p0 phi0^2 / 6 of eq. 22 or its
+// exact variance under the receiver, plus the natural noise), or the scene's fixed sigma
+// (positioning.bearing_sigma_deg).
 //
 // The map's scalar: the 1-sigma semi-major axis of the position error ellipse, in mm
 // (the heading being estimated too, i.e. the position block of the full 3x3 inverse); next
@@ -92,7 +93,7 @@ class PrecisionEvaluator {
 
   // the variance model of beacon b at a distance, from the table (linear interpolation
   // over 8192 samples up to the range: within 1e-5 relative of ObservationVariance_rad2
-  // below 95 % of the range); infinite out of range.
+  // below 95 % of the range for the bound, 3e-3 for the exact model); infinite out of range.
   double Variance_rad2(int b, double distance_m) const;
   int beacons() const { return static_cast<int>(max_range_m_.size()); }
   const PrecisionMapOptions& options() const { return options_; }

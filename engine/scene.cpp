@@ -229,6 +229,15 @@ void ParseRender(JsonReader r, RenderDef* d) {
 
 void ParsePositioning(JsonReader r, PositioningDef* d) {
   d->bearing_sigma_rad = DegToRad(r.Number("bearing_sigma_deg", RadToDeg(d->bearing_sigma_rad), 0.0, 10.0));
+  const std::string model = r.String("bearing_variance", ToString(d->bearing_variance));
+  const std::vector<std::string> models = {ToString(BearingVarianceModel::kBound), ToString(BearingVarianceModel::kExact)};
+  if (model == models[0]) d->bearing_variance = BearingVarianceModel::kBound;
+  else if (model == models[1]) d->bearing_variance = BearingVarianceModel::kExact;
+  else {
+    const std::string hint = DidYouMean(model, models);
+    throw JsonError{r.Child("bearing_variance"), "\"bound\" or \"exact\"" + (hint.empty() ? "" : " (did you mean \"" + hint + "\"?)"),
+                    "\"" + model + "\""};
+  }
   d->grid_m = 1e-3 * r.Number("grid_mm", 1e3 * d->grid_m, 0.1, 1000.0);
   d->threshold_m = 1e-3 * r.Number("threshold_mm", 1e3 * d->threshold_m, 1e-6, 1e6);
   d->singular_sigma_m = 1e-3 * r.Number("singular_mm", 1e3 * d->singular_sigma_m, 1e-3, 1e9);
@@ -414,6 +423,10 @@ void MotionToJson(const SceneDef& s, nlohmann::ordered_json* j) {
 
 }  // namespace
 
+const char* ToString(BearingVarianceModel model) {
+  return model == BearingVarianceModel::kExact ? "exact" : "bound";
+}
+
 SceneDef DefaultScene() {
   SceneDef s = DefaultSceneNoBeacons();
   const double out = 0.062;  // beacon centre outside the table border
@@ -567,6 +580,7 @@ std::string SceneToJson(const SceneDef& s) {
   j["render"] = render;
   const PositioningDef& pd = s.positioning;
   j["positioning"] = {{"bearing_sigma_deg", Clean(RadToDeg(pd.bearing_sigma_rad))},
+                      {"bearing_variance", ToString(pd.bearing_variance)},
                       {"grid_mm", Clean(1e3 * pd.grid_m)},
                       {"threshold_mm", Clean(1e3 * pd.threshold_m)},
                       {"singular_mm", Clean(1e3 * pd.singular_sigma_m)},

@@ -100,10 +100,20 @@ struct RobotDef {
   OdometryDef odometry;      // its wheel odometry (engine/odometry.h)
 };
 
+// the model of the code part of a bearing's variance (positioning.bearing_variance,
+// engine/statistics.h BearingVariance_rad2); the natural noise is added to either.
+enum class BearingVarianceModel {
+  kBound,  // p0 phi0^2 / 6 (eq. 22): every burst seen, any window
+  kExact,  // the phase average at the beacon's window under the scene's receiver (AND
+           // hypothesis), over the spread of the window by the natural noise
+};
+const char* ToString(BearingVarianceModel model);
+
 // how positions are predicted and estimated (the "positioning" section, engine/pose.h and
 // engine/precision_map.h).
 struct PositioningDef {
   double bearing_sigma_rad = 0.0;  // > 0: one sigma for every bearing instead of the model
+  BearingVarianceModel bearing_variance = BearingVarianceModel::kBound;
   double grid_m = 0.01;            // precision map cell
   double threshold_m = 0.005;      // precision map summary: share under this 1-sigma axis
   double singular_sigma_m = 1.0;   // a 1-sigma semi-major axis above this is flagged singular

@@ -4,6 +4,11 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <utility>
+#include <vector>
 
 #include "engine/optics.h"
 
@@ -16,6 +21,50 @@ double ScaleWithWindow(double value, double reference_rad, double exponent, doub
   if (value == 0.0) return 0.0;
   return value * std::pow(reference_rad / std::max(window_rad, 1e-9), exponent);
 }
+
+// the visible bursts of a code seen through a window of `window_bits` (code bit i covers
+// [i, i + 1), repeated): bursts clipped to under `min_bits` are not seen (AND hypothesis).
+class VisibleBursts {
+ public:
+  VisibleBursts(const Code& code, double window_bits, double min_bits)
+      : code_(code), window_bits_(window_bits), min_bits_(min_bits) {}
+
+  int64_t length() const { return static_cast<int64_t>(code_.bits.size()); }
+  double window_bits() const { return window_bits_; }
+
+  // the start of the first and the end of the last visible burst in [x, x + W]; false
+  // when none is seen.
+  bool Edges(double x, double* first, double* last) const {
+    const double end = x + window_bits_;
+    bool found = false, open = false;
+    double start = 0.0;
+    for (int64_t i = static_cast<int64_t>(std::floor(x));; ++i) {
+      const double bit_start = static_cast<double>(i);
+      const bool in = bit_start < end;
+      const bool bit_on = in && On(i);
+      if (bit_on && !open) {
+        start = std::max(x, bit_start);
+        open = true;
+      } else if (!bit_on && open) {
+        const double stop = std::min(end, bit_start);
+        open = false;
+        if (stop - start >= min_bits_) {
+          if (!found) *first = start;
+          *last = stop;
+          found = true;
+        }
+      }
+      if (!in) return found;
+    }
+  }
+
+ private:
+  bool On(int64_t i) const { return code_.bits[static_cast<size_t>(((i % length()) + length()) % length())] != 0; }
+
+  const Code& code_;
+  double window_bits_;
+  double min_bits_;
+};
 
 }  // namespace
 
@@ -46,52 +95,23 @@ CodeTheory ComputeCodeTheory(const Code& code, double bit_s, double omega_rad_pe
 
 WindowMoments PhaseAveragedMoments(const Code& code, double bit_s, double omega_rad_per_s, double window_rad,
                                    double min_burst_s, int samples_per_bit) {
-  WindowMoments m;
-  const int64_t length = static_cast<int64_t>(code.bits.size());
-  const double window_bits = window_rad / (omega_rad_per_s * bit_s);
-  const double min_bits = min_burst_s / bit_s;
-  const double bit_rad = omega_rad_per_s * bit_s;
-  auto on = [&](int64_t i) { return code.bits[static_cast<size_t>(((i % length) + length) % length)] != 0; };
-  // the visible bursts of [x, x + W] (code bit i covers [i, i + 1)); first start, last end.
-  auto edges = [&](double x, double* first, double* last) {
-    const double end = x + window_bits;
-    bool found = false;
-    double start = 0.0;
-    bool open = false;
-    for (int64_t i = static_cast<int64_t>(std::floor(x));; ++i) {
-      const double bit_start = static_cast<double>(i);
-      const bool in = bit_start < end;
-      const bool bit_on = in && on(i);
-      if (bit_on && !open) {
-        start = std::max(x, bit_start);
-        open = true;
-      } else if (!bit_on && open) {
-        const double stop = std::min(end, bit_start);
-        open = false;
-        if (stop - start >= min_bits) {
-          if (!found) *first = start;
-          *last = stop;
-          found = true;
-        }
-      }
-      if (!in) break;
-    }
-    return found;
-  };
+  const VisibleBursts bursts(code, window_rad / (omega_rad_per_s * bit_s), min_burst_s / bit_s);
   std::array<RunningStats, 4> acc;  // r, f, b, w in bits
-  const int64_t samples = length * samples_per_bit;
+  const int64_t samples = bursts.length() * samples_per_bit;
   int64_t seen = 0;
   for (int64_t k = 0; k < samples; ++k) {
     const double x = (static_cast<double>(k) + 0.5) / samples_per_bit;
     double first = 0.0, last = 0.0;
-    if (!edges(x, &first, &last)) continue;
+    if (!bursts.Edges(x, &first, &last)) continue;
     ++seen;
-    const double er = first - x, ef = last - (x + window_bits);
+    const double er = first - x, ef = last - (x + bursts.window_bits());
     acc[0].Add(er);
     acc[1].Add(ef);
     acc[2].Add(0.5 * (er + ef));
     acc[3].Add(ef - er);
   }
+  const double bit_rad = omega_rad_per_s * bit_s;
+  WindowMoments m;
   m.seen_fraction = static_cast<double>(seen) / static_cast<double>(samples);
   m.mean_r_rad = acc[0].mean * bit_rad;
   m.var_r_rad2 = acc[0].population_variance() * bit_rad * bit_rad;
@@ -102,6 +122,60 @@ WindowMoments PhaseAveragedMoments(const Code& code, double bit_s, double omega_
   m.mean_w_rad = acc[3].mean * bit_rad;
   m.var_w_rad2 = acc[3].population_variance() * bit_rad * bit_rad;
   return m;
+}
+
+WindowMoments ExactPhaseAveragedMoments(const Code& code, double bit_s, double omega_rad_per_s, double window_rad,
+                                        double min_burst_s) {
+  const VisibleBursts bursts(code, window_rad / (omega_rad_per_s * bit_s), min_burst_s / bit_s);
+  const double length = static_cast<double>(bursts.length());
+  const double w = bursts.window_bits(), m = min_burst_s / bit_s;
+  // the phases where the structure changes: a window edge on a bit boundary, or a burst
+  // clipped by an edge to exactly the visible minimum.
+  std::vector<double> cuts = {0.0, length};
+  for (int64_t k = 0; k <= bursts.length(); ++k) {
+    for (double c : {0.0, -w, -m, m - w}) {
+      const double x = std::fmod(static_cast<double>(k) + c, length);
+      cuts.push_back(x < 0.0 ? x + length : x);
+    }
+  }
+  std::sort(cuts.begin(), cuts.end());
+  // between cuts each error is c + slope * (x - mid): the first edge is either x (clipped
+  // burst, error 0) or a fixed bit start, likewise the last; integrate in closed form.
+  std::array<double, 4> sum{}, sum2{};  // r, f, b, w in bits
+  double seen = 0.0;
+  for (size_t i = 0; i + 1 < cuts.size(); ++i) {
+    const double h = 0.5 * (cuts[i + 1] - cuts[i]);
+    if (!(h > 1e-12)) continue;
+    const double x = cuts[i] + h;
+    double first = 0.0, last = 0.0;
+    if (!bursts.Edges(x, &first, &last)) continue;
+    const double er = first - x, ef = last - (x + w);
+    const double sr = first == x ? 0.0 : -1.0, sf = last == x + w ? 0.0 : -1.0;
+    const std::array<double, 4> c = {er, ef, 0.5 * (er + ef), ef - er};
+    const std::array<double, 4> slope = {sr, sf, 0.5 * (sr + sf), sf - sr};
+    seen += 2.0 * h;
+    for (size_t q = 0; q < 4; ++q) {
+      sum[q] += 2.0 * h * c[q];
+      sum2[q] += 2.0 * h * c[q] * c[q] + 2.0 / 3.0 * slope[q] * slope[q] * h * h * h;
+    }
+  }
+  const double bit_rad = omega_rad_per_s * bit_s;
+  std::array<double, 4> mean{}, var{};
+  for (size_t q = 0; q < 4 && seen > 0.0; ++q) {
+    mean[q] = sum[q] / seen * bit_rad;
+    var[q] = std::max(0.0, sum2[q] / seen - (sum[q] / seen) * (sum[q] / seen)) * bit_rad * bit_rad;
+  }
+  WindowMoments out;
+  out.seen_fraction = seen / length;
+  out.mean_r_rad = mean[0];
+  out.var_r_rad2 = var[0];
+  out.mean_f_rad = mean[1];
+  out.var_f_rad2 = var[1];
+  out.mean_b_rad = mean[2];
+  out.var_b_rad2 = var[2];
+  out.mean_w_rad = mean[3];
+  out.var_w_rad2 = var[3];
+  return out;
 }
 
 double RiseSigma_rad(const SensorDef& sensor, double window_rad) {
@@ -133,13 +207,71 @@ double NaturalVarianceB_rad2(const SensorDef& sensor, double window_rad) {
   return (r * r + f * f) / 4.0;
 }
 
+CodeVarianceTable::CodeVarianceTable(const Code& code, double min_burst_bits, const CodeVarianceTableOptions& options)
+    : step_bits_(options.step_bits), length_bits_(static_cast<double>(code.bits.size())) {
+  const int samples = static_cast<int>(std::ceil(3.0 * length_bits_ / step_bits_));
+  var_bits2_.resize(static_cast<size_t>(samples) + 1);
+  // in bit units: a bit of 1 s at 1 rad/s.
+  for (int k = 0; k <= samples; ++k)
+    var_bits2_[static_cast<size_t>(k)] = ExactPhaseAveragedMoments(code, 1.0, 1.0, k * step_bits_, min_burst_bits).var_b_rad2;
+}
+
+double CodeVarianceTable::Variance_bits2(double window_bits) const {
+  double w = std::max(0.0, window_bits);
+  // periodic beyond two code lengths.
+  if (w > 3.0 * length_bits_) w -= length_bits_ * std::floor((w - 2.0 * length_bits_) / length_bits_);
+  const double x = w / step_bits_;
+  const size_t k = std::min(static_cast<size_t>(x), var_bits2_.size() - 2);
+  const double f = x - static_cast<double>(k);
+  return var_bits2_[k] + f * (var_bits2_[k + 1] - var_bits2_[k]);
+}
+
+const CodeVarianceTable& SharedCodeVarianceTable(const Code& code, const SensorDef& sensor) {
+  const double min_burst_bits = sensor.receiver.and_hypothesis ? sensor.receiver.min_burst_fraction : 0.0;
+  using Key = std::pair<std::string, double>;  // the bits as bytes, the minimum burst
+  static std::mutex mutex;
+  static std::map<Key, std::unique_ptr<CodeVarianceTable>> tables;
+  const std::lock_guard<std::mutex> lock(mutex);
+  std::unique_ptr<CodeVarianceTable>& t = tables[Key(std::string(code.bits.begin(), code.bits.end()), min_burst_bits)];
+  if (!t) t = std::make_unique<CodeVarianceTable>(code, min_burst_bits);
+  return *t;
+}
+
+double CodeVarianceB_rad2(const SensorDef& sensor, const Code& code, double window_rad) {
+  // normal quadrature: nodes every sigma / 8 over +-4 sigma, weights normalised.
+  constexpr int kNodes = 65;
+  constexpr double kNodeStep = 1.0 / 8.0;
+  static const std::array<double, kNodes> weights = [] {
+    std::array<double, kNodes> w{};
+    double sum = 0.0;
+    for (int j = 0; j < kNodes; ++j) sum += w[static_cast<size_t>(j)] = std::exp(-0.5 * std::pow((j - kNodes / 2) * kNodeStep, 2));
+    for (double& v : w) v /= sum;
+    return w;
+  }();
+  const CodeVarianceTable& table = SharedCodeVarianceTable(code, sensor);
+  const double bit_rad = sensor.omega_rad_per_s() * sensor.bit_s;
+  const double agc_rad = sensor.omega_rad_per_s() * (FallDelay_s(sensor, window_rad) - RiseDelay_s(sensor, window_rad));
+  const double centre_bits = (window_rad + agc_rad) / bit_rad;
+  const double spread_bits = std::hypot(RiseSigma_rad(sensor, window_rad), FallSigma_rad(sensor, window_rad)) / bit_rad;
+  double var_bits2 = 0.0;
+  for (int j = 0; j < kNodes; ++j)
+    var_bits2 += weights[static_cast<size_t>(j)] * table.Variance_bits2(centre_bits + (j - kNodes / 2) * kNodeStep * spread_bits);
+  return var_bits2 * bit_rad * bit_rad;
+}
+
 double BearingVariance_rad2(const SceneDef& scene, int beacon, double distance_m) {
   const BeaconDef& b = scene.beacons[static_cast<size_t>(beacon)];
   const double half = HalfWindow_rad(scene.sensor, b.power_w, distance_m);
   if (half <= 0.0) return std::numeric_limits<double>::infinity();
-  const CodeTheory t = ComputeCodeTheory(b.code, scene.sensor.bit_s, scene.sensor.omega_rad_per_s());
-  const double code_var = t.valid ? t.var_b_max_rad2 : 0.0;
-  return code_var + NaturalVarianceB_rad2(scene.sensor, 2.0 * half);
+  const double window = 2.0 * half;
+  double code_var = 0.0;
+  if (scene.positioning.bearing_variance == BearingVarianceModel::kExact) {
+    code_var = CodeVarianceB_rad2(scene.sensor, b.code, window);
+  } else {
+    const CodeTheory t = ComputeCodeTheory(b.code, scene.sensor.bit_s, scene.sensor.omega_rad_per_s());
+    code_var = t.valid ? t.var_b_max_rad2 : 0.0;
+  }
+  return code_var + NaturalVarianceB_rad2(scene.sensor, window);
 }
 
 }  // namespace beams

@@ -1,10 +1,13 @@
 // Closed forms of the code statistics (paper section VI, eqs. 10-24) for any code whose OFF
-// runs share one duration, and the per-bearing variance model used by positioning: the
-// code's bound p0 phi0^2 / 6 (eq. 22) plus the natural noise of the window edges.
+// runs share one duration, their exact phase averages at a window, and the per-bearing
+// variance model used by positioning: the code's bound p0 phi0^2 / 6 (eq. 22) or its exact
+// variance under the receiver (AND hypothesis, VII-E), plus the natural noise of the window
+// edges.
 #pragma once
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "engine/code.h"
 #include "engine/scene.h"
@@ -67,6 +70,11 @@ struct WindowMoments {
 };
 WindowMoments PhaseAveragedMoments(const Code& code, double bit_s, double omega_rad_per_s, double window_rad,
                                    double min_burst_s = 0.0, int samples_per_bit = 1000);
+// the same moments without sampling: between the phases where a window edge crosses a bit
+// boundary or clips a burst to exactly `min_burst_s`, every error is linear in the phase,
+// so the average is a sum of closed-form integrals (about 4 pieces per code bit).
+WindowMoments ExactPhaseAveragedMoments(const Code& code, double bit_s, double omega_rad_per_s, double window_rad,
+                                        double min_burst_s = 0.0);
 
 // natural noise: sigma of the rising and falling window edge at a true window (NoiseDef);
 // 0 when the scene turns natural noise off.
@@ -80,8 +88,42 @@ double FallDelay_s(const SensorDef& sensor, double window_rad);
 // variance of Phi_b from natural noise alone: (sigma_r^2 + sigma_f^2) / 4.
 double NaturalVarianceB_rad2(const SensorDef& sensor, double window_rad);
 
-// the variance of one bearing for positioning: the code's bound (eq. 22) plus the natural
-// noise at the window the beacon makes at `distance_m`. Infinite when out of range.
+// var(Phi_b) of a code's errors against the window, in bit units (bits^2 against bits):
+// exact phase averages (ExactPhaseAveragedMoments) on a grid, linearly interpolated. From
+// two code lengths on, the first and the last visible burst no longer interact and the
+// variance is periodic in the window (period: the code length), so the grid spans three.
+// The mean error of Phi_b is 0 at every window (checked), so the variance is all it takes.
+struct CodeVarianceTableOptions {
+  double step_bits = 1.0 / 64.0;  // window grid, > 0
+};
+
+class CodeVarianceTable {
+ public:
+  CodeVarianceTable(const Code& code, double min_burst_bits, const CodeVarianceTableOptions& options = {});
+
+  // the variance at any window >= 0 (0 below the shortest visible burst).
+  double Variance_bits2(double window_bits) const;
+
+ private:
+  double step_bits_ = 0.0;
+  double length_bits_ = 0.0;
+  std::vector<double> var_bits2_;  // at k * step, k = 0 .. 3 lengths / step
+};
+
+// the table of a code under the sensor's receiver (AND hypothesis on: min_burst_fraction
+// bits; gap merging does not move the outer edges of a window), built on first use and kept
+// for the process; thread safe.
+const CodeVarianceTable& SharedCodeVarianceTable(const Code& code, const SensorDef& sensor);
+
+// the code part of var(Phi_b) under the sensor's receiver at a true window, the "exact"
+// model: the table's variance averaged over the window the receiver sees, the true one
+// moved apart by the AGC's delay difference and spread by the natural noise of the two
+// edges (normal, variance sigma_r^2 + sigma_f^2).
+double CodeVarianceB_rad2(const SensorDef& sensor, const Code& code, double window_rad);
+
+// the variance of one bearing for positioning: the code part (scene.positioning.bearing_variance:
+// the bound p0 phi0^2 / 6 of eq. 22, or CodeVarianceB_rad2) plus the natural noise at the
+// window the beacon makes at `distance_m`. Infinite when out of range.
 double BearingVariance_rad2(const SceneDef& scene, int beacon, double distance_m);
 
 }  // namespace beams

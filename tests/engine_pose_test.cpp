@@ -165,29 +165,29 @@ TEST(Pose, PredictedObservationsSkipBeaconsOutOfRange) {
   EXPECT_FALSE(PredictCovariance(MakePose(1.0, 1.0, 0.0), obs, &c));
 }
 
-// 10 000 turns of the real chain (sweep, receiver, decoder) at a well-conditioned pose:
-// the sample covariance of the estimated positions against the covariance predicted from
-// the per-bearing variance model (eq. 22 + natural noise). The AGC delays only shift each
-// bearing by a constant (a bias, no variance), so they stay on: the comparison is about
-// spread, around the mean. The AND hypothesis and the gap merging are off: the closed
-// forms of section VI assume every burst and gap is seen; with them on, the simulated
-// code part of the variance exceeds the eq. 22 bound (1.5x in position, docs/positioning.md).
-TEST(Pose, MonteCarloMatchesThePredictedCovariance) {
+// the default scene with a 4th beacon at the free band corner (C4).
+SceneDef FourBeaconScene() {
   SceneDef scene = DefaultScene();
-  scene.sensor.receiver.and_hypothesis = false;
-  scene.sensor.receiver.merge_gaps = false;
   scene.beacons.push_back(scene.beacons[0]);
   scene.beacons[3].name = "B4";
   scene.beacons[3].pos_m = {3.062, -0.062};
   scene.beacons[3].code_index = 4;
   scene.beacons[3].code = FamilyCode(4, scene.sensor.code_family_size);
-  const Pose2 pose = MakePose(1.4, 0.9, DegToRad(20.0));
+  return scene;
+}
+
+// 10 000 turns of the real chain (sweep, receiver, decoder, LocateTurn) standing at `pose`:
+// the eigenvalues of the sample covariance of the estimated positions over those of the
+// covariance predicted from the scene's per-bearing variance model, smallest first. The
+// AGC delays only shift each bearing by a constant (a bias, no variance), so they stay on:
+// the comparison is about spread, around the mean.
+Eigen::Vector2d MonteCarloEigenvalueRatios(SceneDef scene, const Pose2& pose) {
+  constexpr int kTurns = 10000;
   scene.robots[0].pose = pose;
   RobotRun run(scene, 0);
   std::vector<TurnRecord> done;
   std::vector<Eigen::Vector2d> fixes;
-  const int turns = 10000;
-  for (int t = 0; t < turns; ++t) {
+  for (int t = 0; t < kTurns; ++t) {
     run.Step(pose, &done);
     for (const TurnRecord& rec : done) {
       const PoseEstimate e = LocateTurn(scene, rec);
@@ -195,21 +195,49 @@ TEST(Pose, MonteCarloMatchesThePredictedCovariance) {
     }
     done.clear();
   }
-  run.Finish(&done);
-  ASSERT_GT(fixes.size(), 9000u);
+  EXPECT_GT(fixes.size(), 9000u);
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   for (const Eigen::Vector2d& f : fixes) mean += f;
   mean /= static_cast<double>(fixes.size());
   Eigen::Matrix2d sample = Eigen::Matrix2d::Zero();
   for (const Eigen::Vector2d& f : fixes) sample += (f - mean) * (f - mean).transpose();
   sample /= static_cast<double>(fixes.size() - 1);
-  Eigen::Matrix3d predicted;
-  ASSERT_TRUE(PredictCovariance(pose, PredictedObservations(scene, pose), &predicted));
-  const Eigen::Vector2d ls = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(sample).eigenvalues();
-  const Eigen::Vector2d lp = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(predicted.topLeftCorner<2, 2>()).eigenvalues();
-  for (int k = 0; k < 2; ++k) EXPECT_NEAR(ls[k] / lp[k], 1.0, kMonteCarloTolerance) << "eigenvalue " << k;
   // the bias is small against the table (the AGC shifts every bearing a little).
   EXPECT_LT((mean - pose.pos_m).norm(), 0.02);
+  Eigen::Matrix3d predicted;
+  EXPECT_TRUE(PredictCovariance(pose, PredictedObservations(scene, pose), &predicted));
+  const Eigen::Vector2d ls = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(sample).eigenvalues();
+  const Eigen::Vector2d lp = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(predicted.topLeftCorner<2, 2>()).eigenvalues();
+  return ls.cwiseQuotient(lp);
+}
+
+// the closed forms of section VI assume every burst and gap is seen: the eq. 22 bound holds
+// with the AND hypothesis and the gap merging off (with them on, the position covariance is
+// 1.5x the bound's prediction, docs/positioning.md).
+TEST(Pose, MonteCarloMatchesThePredictedCovariance) {
+  SceneDef scene = FourBeaconScene();
+  scene.sensor.receiver.and_hypothesis = false;
+  scene.sensor.receiver.merge_gaps = false;
+  const Eigen::Vector2d ratios = MonteCarloEigenvalueRatios(scene, MakePose(1.4, 0.9, DegToRad(20.0)));
+  for (int k = 0; k < 2; ++k) EXPECT_NEAR(ratios[k], 1.0, kMonteCarloTolerance) << "eigenvalue " << k;
+}
+
+// the default receiver (AND hypothesis, gap merging) and the "exact" variance model, at three
+// poses. The beacons' clocks differ by a few tens of ppm, as real oscillators do: with equal
+// clocks the codes (all 12 bits long) keep their relative phases for ever, the code errors
+// of one turn's bearings are then functions of one phase and correlated, which no
+// per-bearing variance can express (ratios 0.82-1.14 over seeds, docs/positioning.md).
+TEST(Pose, MonteCarloMatchesTheExactModelWithTheDefaultReceiver) {
+  SceneDef scene = FourBeaconScene();
+  scene.positioning.bearing_variance = BearingVarianceModel::kExact;
+  const double drift_ppm[4] = {0.0, 20.0, -30.0, 46.0};
+  for (int b = 0; b < 4; ++b) scene.beacons[static_cast<size_t>(b)].drift_ppm = drift_ppm[b];
+  for (const Pose2& pose : {MakePose(1.4, 0.9, DegToRad(20.0)), MakePose(0.8, 0.6, DegToRad(-70.0)),
+                            MakePose(2.1, 1.3, DegToRad(135.0))}) {
+    const Eigen::Vector2d ratios = MonteCarloEigenvalueRatios(scene, pose);
+    for (int k = 0; k < 2; ++k)
+      EXPECT_NEAR(ratios[k], 1.0, kMonteCarloTolerance) << "eigenvalue " << k << " at " << pose.pos_m.transpose();
+  }
 }
 
 }  // namespace

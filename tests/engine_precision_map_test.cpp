@@ -64,15 +64,23 @@ TEST(PrecisionMap, SymmetricFourBeaconsByHand) {
 }
 
 TEST(PrecisionMap, VarianceTableMatchesTheModel) {
-  const SceneDef s = DefaultScene();
-  const PrecisionEvaluator eval(s, PrecisionMapOptions{});
-  for (double d : {0.05, 0.3, 1.0, 2.2, 3.6, 5.0}) {
-    for (int b = 0; b < 3; ++b) {
-      const double exact = ObservationVariance_rad2(s, b, d);
-      EXPECT_NEAR(eval.Variance_rad2(b, d), exact, kRelativeTolerance * exact) << "d " << d;
+  // the "exact" model wiggles with the window (the code's phase average, least smoothed by
+  // the natural noise close to the beacons), so the distance table follows it less closely
+  // than the smooth bound: 1.9e-3 at worst.
+  constexpr double kExactModelTolerance = 3e-3;
+  for (const auto& [model, tolerance] : {std::pair{BearingVarianceModel::kBound, kRelativeTolerance},
+                                         {BearingVarianceModel::kExact, kExactModelTolerance}}) {
+    SceneDef s = DefaultScene();
+    s.positioning.bearing_variance = model;
+    const PrecisionEvaluator eval(s, PrecisionMapOptions{});
+    for (double d = 0.05; d < 5.0; d += 0.0123) {
+      for (int b = 0; b < 3; ++b) {
+        const double exact = ObservationVariance_rad2(s, b, d);
+        EXPECT_NEAR(eval.Variance_rad2(b, d), exact, tolerance * exact) << ToString(model) << " d " << d;
+      }
     }
+    EXPECT_TRUE(std::isinf(eval.Variance_rad2(0, 100.0)));
   }
-  EXPECT_TRUE(std::isinf(eval.Variance_rad2(0, 100.0)));
 }
 
 TEST(PrecisionMap, FlagsTooFewBeaconsOutOfRange) {

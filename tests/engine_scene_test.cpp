@@ -100,6 +100,25 @@ TEST(Scene, RenderSectionIsReadStrictlyAndRoundTrips) {
             std::string::npos);
 }
 
+TEST(Scene, BearingVarianceModelIsReadStrictlyAndRoundTrips) {
+  const SceneLoadResult plain = ParseScene(kMinimal, "minimal.json");
+  ASSERT_TRUE(plain.ok) << plain.message;
+  EXPECT_EQ(plain.scene.positioning.bearing_variance, BearingVarianceModel::kBound);
+  const SceneLoadResult r = ParseScene(
+      R"({"beacons": [{"x_m": 0, "y_m": 0}], "positioning": {"bearing_variance": "exact"}})", "exact.json");
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(r.scene.positioning.bearing_variance, BearingVarianceModel::kExact);
+  const SceneLoadResult back = ParseScene(SceneToJson(r.scene), "back.json");
+  ASSERT_TRUE(back.ok) << back.message;
+  EXPECT_EQ(back.scene.positioning.bearing_variance, BearingVarianceModel::kExact);
+  const std::string m = Refusal(R"({"beacons": [{"x_m": 0, "y_m": 0}], "positioning": {"bearing_variance": "exakt"}})");
+  EXPECT_NE(m.find(R"(bad.json: positioning.bearing_variance: expected "bound" or "exact" (did you mean "exact"?), found "exakt")"),
+            std::string::npos) << m;
+  EXPECT_NE(Refusal(R"({"beacons": [{"x_m": 0, "y_m": 0}], "positioning": {"bearing_variance": 1}})")
+                .find("positioning.bearing_variance"),
+            std::string::npos);
+}
+
 TEST(Scene, UserCodesAndNamedCodes) {
   const SceneLoadResult r =
       ParseScene(R"({"beacons": [{"x_m": 0, "y_m": 0, "code": "111110111110"}, {"x_m": 1, "y_m": 0, "code": "C5b"}]})",

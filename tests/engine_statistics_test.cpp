@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
+#include "engine/optics.h"
 #include "engine/units.h"
 
 namespace beams {
@@ -128,6 +130,129 @@ TEST(Statistics, AndHypothesisLengthensTheOffPeriod) {
   const double expected_bits = 1.0 / 12.0 + 0.56 / 6.0 * (0.28 + 1.0);
   EXPECT_NEAR(m.mean_r_rad / bit_rad, expected_bits, 1e-3);
   EXPECT_NEAR(m.mean_f_rad / bit_rad, -expected_bits, 1e-3);
+}
+
+// a brute-force phase average written out for the 4-bit code 1101 seen in a loop: its
+// bursts are [4k - 1, 4k + 2) (3 bits, the last bit joins the next period's first two);
+// a clipped burst under `min_bits` is not seen. Midpoint rule over `phases` phases.
+struct BruteForce {
+  double var_r_bits2 = 0.0, var_b_bits2 = 0.0, mean_r_bits = 0.0, seen = 0.0;
+};
+BruteForce BruteForce1101(double window_bits, double min_bits, int phases) {
+  RunningStats r, b;
+  for (int k = 0; k < phases; ++k) {
+    const double x = 4.0 * (k + 0.5) / phases, end = x + window_bits;
+    double first = NAN, last = NAN;
+    for (int period = 0; 4.0 * period - 1.0 < end; ++period) {
+      const double start = std::max(x, 4.0 * period - 1.0), stop = std::min(end, 4.0 * period + 2.0);
+      if (stop - start < min_bits || stop <= start) continue;
+      if (std::isnan(first)) first = start;
+      last = stop;
+    }
+    if (std::isnan(first)) continue;
+    r.Add(first - x);
+    b.Add(0.5 * (first - x + last - end));
+  }
+  return {r.population_variance(), b.population_variance(), r.mean, static_cast<double>(r.count) / phases};
+}
+
+TEST(Statistics, ExactPhaseAverageMatchesABruteForceLoop) {
+  // relative, for a midpoint rule of 400 000 phases over errors with jumps.
+  constexpr double kBruteForceTolerance = 1e-4;
+  std::string why;
+  const Code code = *ParseCode("1101", &why);
+  for (double min_bits : {0.0, 0.56}) {
+    for (double window_bits : {0.4, 0.8, 2.3, 3.7, 5.75, 9.1, 13.4}) {
+      const BruteForce ref = BruteForce1101(window_bits, min_bits, 400000);
+      const WindowMoments m = ExactPhaseAveragedMoments(code, 1.0, 1.0, window_bits, min_bits);
+      EXPECT_NEAR(m.seen_fraction, ref.seen, kBruteForceTolerance) << window_bits << " " << min_bits;
+      EXPECT_NEAR(m.mean_r_rad, ref.mean_r_bits, kBruteForceTolerance * std::abs(ref.mean_r_bits) + 1e-12) << window_bits;
+      EXPECT_NEAR(m.var_r_rad2, ref.var_r_bits2, kBruteForceTolerance * ref.var_r_bits2 + 1e-12) << window_bits;
+      EXPECT_NEAR(m.var_b_rad2, ref.var_b_bits2, kBruteForceTolerance * ref.var_b_bits2 + 1e-12) << window_bits;
+    }
+  }
+  // by hand, ideal receiver: Phi_r errs only when the window opens in the OFF bit, at u in
+  // (0, 1), by 1 - u: mean 1/8, E{e^2} = 1/12. With W = 4 bits it closes in the OFF bit too,
+  // Phi_f errs by -u, so e_b = (1 - 2u) / 2 with probability 1/4: var 1/48.
+  const WindowMoments ideal = ExactPhaseAveragedMoments(code, 1.0, 1.0, 4.0);
+  EXPECT_NEAR(ideal.mean_r_rad, 1.0 / 8.0, kTolerance);
+  EXPECT_NEAR(ideal.var_r_rad2, 1.0 / 12.0 - 1.0 / 64.0, kTolerance);
+  EXPECT_NEAR(ideal.var_b_rad2, 1.0 / 48.0, kTolerance);
+}
+
+TEST(Statistics, ExactPhaseAverageAgreesWithTheSampledOne) {
+  const SensorDef s;
+  const double bit_rad = s.omega_rad_per_s() * s.bit_s;
+  for (int i = 1; i <= 5; ++i) {
+    for (double bits : {7.3, 30.7, 59.41}) {
+      const WindowMoments e = ExactPhaseAveragedMoments(FamilyCode(i, 5), s.bit_s, s.omega_rad_per_s(), bits * bit_rad, 0.56 * s.bit_s);
+      const WindowMoments p = PhaseAveragedMoments(FamilyCode(i, 5), s.bit_s, s.omega_rad_per_s(), bits * bit_rad, 0.56 * s.bit_s);
+      EXPECT_NEAR(e.var_b_rad2, p.var_b_rad2, kPhaseAverageTolerance * e.var_b_rad2) << "C" << i << " " << bits;
+      EXPECT_NEAR(e.mean_f_rad, p.mean_f_rad, kPhaseAverageTolerance * std::abs(e.mean_f_rad)) << "C" << i << " " << bits;
+      // the mean error of Phi_b vanishes (what CodeVarianceTable relies on).
+      EXPECT_NEAR(e.mean_b_rad / bit_rad, 0.0, kTolerance) << "C" << i << " " << bits;
+    }
+  }
+}
+
+TEST(Statistics, CodeVarianceTableInterpolatesAndRepeats) {
+  // linear interpolation on 1/64 bit, relative to the largest value: 6e-3 at worst, on the
+  // cusps where a clipped burst crosses the visible minimum (the natural noise smooths them).
+  constexpr double kTableTolerance = 7e-3;
+  const Code c2 = FamilyCode(2, 5);
+  const CodeVarianceTable table(c2, 0.56);
+  double largest = 0.0;
+  for (double bits = 0.0; bits < 36.0; bits += 0.1) largest = std::max(largest, table.Variance_bits2(bits));
+  for (double bits = 0.013; bits < 40.0; bits += 0.00731)
+    EXPECT_NEAR(table.Variance_bits2(bits), ExactPhaseAveragedMoments(c2, 1.0, 1.0, bits, 0.56).var_b_rad2,
+                kTableTolerance * largest) << bits;
+  // from two code lengths (24 bits) on, the variance repeats every code length.
+  for (double bits : {24.3, 29.9, 35.5})
+    EXPECT_NEAR(ExactPhaseAveragedMoments(c2, 1.0, 1.0, bits, 0.56).var_b_rad2,
+                ExactPhaseAveragedMoments(c2, 1.0, 1.0, bits + 36.0, 0.56).var_b_rad2, 1e-12) << bits;
+  EXPECT_NEAR(table.Variance_bits2(59.41), ExactPhaseAveragedMoments(c2, 1.0, 1.0, 59.41, 0.56).var_b_rad2,
+              kTableTolerance * largest);
+}
+
+TEST(Statistics, ExactModelAveragesOverTheNoisyWindow) {
+  // the reference: 801 normal nodes every sigma / 100 on the exact phase average.
+  constexpr double kQuadratureTolerance = 1e-3;
+  SceneDef scene = DefaultScene();
+  scene.positioning.bearing_variance = BearingVarianceModel::kExact;
+  const SensorDef& s = scene.sensor;
+  for (double w_deg : {3.3, 5.72, 6.56, 8.37}) {
+    const double w = DegToRad(w_deg);
+    const double sigma = std::hypot(RiseSigma_rad(s, w), FallSigma_rad(s, w));
+    double sum = 0.0, weights = 0.0;
+    for (int k = -400; k <= 400; ++k) {
+      const double u = k / 100.0, g = std::exp(-0.5 * u * u);
+      sum += g * ExactPhaseAveragedMoments(scene.beacons[1].code, s.bit_s, s.omega_rad_per_s(), w + u * sigma,
+                                           s.receiver.min_burst_fraction * s.bit_s).var_b_rad2;
+      weights += g;
+    }
+    const double code = CodeVarianceB_rad2(s, scene.beacons[1].code, w);
+    EXPECT_NEAR(code, sum / weights, kQuadratureTolerance * code) << w_deg;
+    const double distance = DistanceForWindow_m(s, scene.beacons[1].power_w, w);
+    EXPECT_NEAR(BearingVariance_rad2(scene, 1, distance), code + NaturalVarianceB_rad2(s, w), 1e-6 * code) << w_deg;
+  }
+}
+
+TEST(Statistics, BoundHoldsOnlyWithoutTheAndHypothesis) {
+  // eq. 22 bounds the code variance when every burst is seen; with the AND hypothesis a
+  // clipped burst is lost and an edge errs by up to 1.56 bits: the bound no longer holds.
+  SensorDef s;
+  s.receiver.natural_noise = false;
+  double largest_ratio = 0.0;
+  for (int i = 1; i <= 5; ++i) {
+    const double bound = ComputeCodeTheory(FamilyCode(i, 5), s.bit_s, s.omega_rad_per_s()).var_b_max_rad2;
+    for (double w_deg = 2.0; w_deg < 15.0; w_deg += 0.0137) {
+      s.receiver.and_hypothesis = false;
+      EXPECT_LE(CodeVarianceB_rad2(s, FamilyCode(i, 5), DegToRad(w_deg)), bound * (1.0 + 1e-3)) << i << " " << w_deg;
+      s.receiver.and_hypothesis = true;
+      largest_ratio = std::max(largest_ratio, CodeVarianceB_rad2(s, FamilyCode(i, 5), DegToRad(w_deg)) / bound);
+    }
+  }
+  EXPECT_GT(largest_ratio, 3.5);  // 3.8: var of 1.30e-3 deg^2 against 3.43e-4
 }
 
 TEST(Statistics, NaturalNoiseScalesWithTheWindow) {
