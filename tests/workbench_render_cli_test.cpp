@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "tests/cli_runner.h"
 #include "tests/render_test_util.h"
@@ -79,6 +80,20 @@ TEST(RenderCli, BadInputExitsTwoWithoutAFile) {
   const CliResult no_scene = RunBeams({"render", dir + "/none.json", "-o", out});
   EXPECT_EQ(no_scene.exit_code, 2);
   EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(RenderCli, AFrameSequenceOverTheLimitIsRefusedBeforeAnyFrame) {
+  // a robot turning for 1001 s at 100 frames per second: 100101 frames, over the 100000 that
+  // frame_00000 .. frame_99999 can number.
+  const std::string dir = ScratchDir("render-frames");
+  const std::string scene = dir + "/long.json";
+  std::ofstream(scene) << R"({"beacons": [{"x_m": -0.062, "y_m": -0.062}, {"x_m": -0.062, "y_m": 2.062},
+      {"x_m": 3.062, "y_m": 1.0}], "robots": [{"x_m": 1.0, "y_m": 0.7, "trajectory":
+      {"segments": [{"duration_s": 1001, "yaw_rate_deg_s": 10}]}}]})";
+  const CliResult r = RunBeams({"render", scene, "--frames", dir + "/frames", "--fps", "100"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--fps: expected at most 100000 frames, found 100101"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/frames"));
 }
 
 TEST(SnapshotCli, CompareExitsZeroOneTwo) {

@@ -6,6 +6,8 @@
 #include <optional>
 #include <regex>
 
+#include <fmt/format.h>
+
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
 #include "workbench/render/image.h"
@@ -41,15 +43,23 @@ void ParseSize(const std::string& text, int* w, int* h) {
   *h = std::stoi(m[2]);
 }
 
+// the most frames one --frames run writes.
+constexpr int kMaxFrames = 100000;
+
 // the frames of a run: frame_00000.png ... one every 1/fps s of scene time (issue 7).
 int RenderFrames(const RenderCliOptions& opt, const SceneDef& scene, const render::RenderOptions& ro,
                  const render::FrameOptions& fo, const std::shared_ptr<const TrackResult>& track) {
   if (!track) throw InputError("--frames: expected a scene whose robots have trajectories, found none in " + opt.scene_path);
+  // frame_00000 .. frame_99999: the names sort in time order.
+  const double frames = std::floor(track->duration_s * opt.fps + 1e-9) + 1.0;
+  if (frames > kMaxFrames)
+    throw InputError(fmt::format("--fps: expected at most {} frames, found {:.0f} ({} s of run at {} frames per second)",
+                                 kMaxFrames, frames, track->duration_s, opt.fps));
   std::error_code ec;
   std::filesystem::create_directories(opt.frames_dir, ec);
   if (ec || !std::filesystem::is_directory(opt.frames_dir))
     throw InputError("--frames: expected a folder that can be created, found \"" + opt.frames_dir + "\"");
-  const int count = static_cast<int>(std::floor(track->duration_s * opt.fps + 1e-9)) + 1;
+  const int count = static_cast<int>(frames);
   render::SceneRenderer renderer;
   std::string why;
   for (int k = 0; k < count; ++k) {
