@@ -19,6 +19,9 @@ constexpr double kRelocaliseInflation = 4.0;
 constexpr double kPriorGate_rad = 5.0 * kPi / 180.0;
 // turns without a compensated fix before it re-localises without the prior (1 s).
 constexpr int kLostTurns = 10;
+// raw keeps the best assignment of windows to beacons when its normalised residual is below
+// this fraction of the next best's (and the next best fails the outlier gate).
+constexpr double kAssignmentRatio = 0.1;
 
 // the variance of a bearing at a distance; a beacon out of range there gets its variance
 // at the clamped minimum distance (it was seen, so it is in range somewhere near).
@@ -59,7 +62,9 @@ class RobotTracker {
         run_(scene, robot),
         odometry_(scene, robot, trajectory_, duration_s + 3.0 * scene.sensor.turn_s()),
         ekf_(scene.robots[static_cast<size_t>(robot)].odometry, EkfOptionsFrom(scene)),
-        options_(PoseOptionsFrom(scene)) {
+        options_(PoseOptionsFrom(scene)),
+        consistency_(options_) {
+    consistency_.reject_outliers = false;
     // a EUROBOT robot starts at a known pose in its starting area.
     const EkfOptions& e = ekf_.options();
     const Eigen::Vector3d sigma(e.initial_sigma_m, e.initial_sigma_m, e.initial_heading_sigma_rad);
@@ -162,7 +167,7 @@ class RobotTracker {
   // With `relative` (the odometry motion from the turn's instant to each bearing), each
   // variance also holds the odometry's heading uncertainty over that motion.
   PoseEstimate Solve(std::vector<BearingObservation>* obs, const Pose2* guess,
-                     const std::vector<Eigen::Vector3d>* relative = nullptr) const {
+                     const std::vector<Eigen::Vector3d>* relative, const PoseOptions& options) const {
     const double nominal = 0.5 * std::hypot(scene_.table.width_m, scene_.table.height_m);
     const OdometryDef& odo = scene_.robots[static_cast<size_t>(robot_)].odometry;
     for (size_t i = 0; i < obs->size(); ++i) {
@@ -170,7 +175,7 @@ class RobotTracker {
       o.variance_rad2 = FlooredVariance(scene_, o.beacon, guess ? (o.beacon_m - guess->pos_m).norm() : nominal);
       if (relative) o.variance_rad2 += IncrementCovariance(odo, (*relative)[i])(2, 2);
     }
-    return EstimatePose(*obs, options_);
+    return EstimatePose(*obs, options);
   }
 
   // With a prior pose (the odometry-aided methods): a bearing farther than kPriorGate_rad
@@ -196,17 +201,17 @@ class RobotTracker {
     return keep;
   }
 
-  // the least squares on the associated bearings; the inliers are marked used by `method`.
-  PoseEstimate Fit(const std::vector<BearingObservation>& obs, const Pose2* prior, const Pose2* guess,
-                   const std::vector<Eigen::Vector3d>* relative, TrackMethod method, TrackTurn* t) const {
-    const std::vector<size_t> keep = Associate(obs, prior);
+  // the least squares on the kept bearings; the inliers are marked used by `method`.
+  PoseEstimate Fit(const std::vector<BearingObservation>& obs, const std::vector<size_t>& keep, const Pose2* guess,
+                   const std::vector<Eigen::Vector3d>* relative, const PoseOptions& options, TrackMethod method,
+                   TrackTurn* t) const {
     std::vector<BearingObservation> kept;
     std::vector<Eigen::Vector3d> rel;
     for (size_t i : keep) {
       kept.push_back(obs[i]);
       if (relative) rel.push_back((*relative)[i]);
     }
-    const PoseEstimate e = Solve(&kept, guess, relative ? &rel : nullptr);
+    const PoseEstimate e = Solve(&kept, guess, relative ? &rel : nullptr, options);
     for (TrackBearing& b : t->bearings) b.used[static_cast<size_t>(method)] = false;
     if (e.ok())
       for (size_t k = 0; k < keep.size(); ++k) t->bearings[keep[k]].used[static_cast<size_t>(method)] = e.inlier[k];
@@ -241,12 +246,74 @@ class RobotTracker {
     return obs;
   }
 
-  // (a) the turn's bearings as if taken at one instant.
-  // Nothing but the bearings: the positioning's outlier rejection alone faces the ghosts.
+  // one window per beacon when a beacon is decoded twice (a ghost carries its beacon's code;
+  // a second pass; an IR burst): every such assignment of the four or more distinct beacons
+  // is fitted without rejection (variances at the table's half diagonal; a fit that does not
+  // settle on an observable pose does not compete), and the one with the least normalised
+  // residual (chi2 per degree of freedom) is kept when the next best fails the outlier gate
+  // and the best is below kAssignmentRatio of it. Scale-free: while the robot turns even the
+  // real bearings disagree by the turn's rotation, so a sigma gate on the best would reject
+  // them. False, with why: two assignments fit alike ("ambiguous"), or none fits (its
+  // status). Fewer than four distinct beacons, or no repeat: every bearing, as before (three
+  // bearings have no redundancy to choose with).
+  bool Assign(const std::vector<BearingObservation>& obs, std::vector<size_t>* keep, std::string* why,
+              TrackTurn* t) const {
+    std::vector<std::vector<size_t>> windows;  // per distinct beacon, its bearings
+    std::vector<int> slot(scene_.beacons.size(), -1);
+    for (size_t i = 0; i < obs.size(); ++i) {
+      int& s = slot[static_cast<size_t>(obs[i].beacon)];
+      if (s < 0) {
+        s = static_cast<int>(windows.size());
+        windows.emplace_back();
+      }
+      windows[static_cast<size_t>(s)].push_back(i);
+    }
+    keep->resize(obs.size());
+    for (size_t i = 0; i < obs.size(); ++i) (*keep)[i] = i;
+    if (windows.size() < 4 || windows.size() == obs.size()) return true;
+    // a mixed-radix count over the choices, keeping the two least residuals.
+    const double dof = static_cast<double>(windows.size()) - 3.0;
+    std::vector<size_t> choice(windows.size(), 0), pick(windows.size());
+    double best = INFINITY, second = INFINITY;
+    for (;;) {
+      for (size_t g = 0; g < windows.size(); ++g) pick[g] = windows[g][choice[g]];
+      const PoseEstimate e = Fit(obs, pick, nullptr, nullptr, consistency_, TrackMethod::kRaw, t);
+      const double residual = e.ok() ? e.chi2 / dof : INFINITY;
+      if (!e.ok()) *why = ToString(e.status);
+      if (residual < best) {
+        second = best;
+        best = residual;
+        *keep = pick;
+      } else {
+        second = std::min(second, residual);
+      }
+      size_t g = 0;
+      while (g < windows.size() && ++choice[g] == windows[g].size()) choice[g++] = 0;
+      if (g == windows.size()) break;
+    }
+    if (!std::isfinite(best)) return false;
+    const double gate = options_.outlier_gate_sigma;
+    *why = "ambiguous";
+    return second > gate * gate && best < kAssignmentRatio * second;
+  }
+
+  // (a) the turn's bearings as if taken at one instant: nothing but the bearings, their
+  // variances and the beacon map; the choice of one window per beacon and the positioning's
+  // outlier rejection face the ghosts.
   void Raw(TrackTurn* t) {
     const std::vector<BearingObservation> obs = Observations(*t);
-    PoseEstimate e = Fit(obs, nullptr, nullptr, nullptr, TrackMethod::kRaw, t);
-    if (e.ok()) e = Fit(obs, nullptr, &e.pose, nullptr, TrackMethod::kRaw, t);
+    std::vector<size_t> keep;
+    std::string why;
+    if (!Assign(obs, &keep, &why, t)) {
+      for (TrackBearing& b : t->bearings) b.used[static_cast<size_t>(TrackMethod::kRaw)] = false;
+      MethodEstimate& m = t->methods[static_cast<size_t>(TrackMethod::kRaw)];
+      m.ok = false;
+      m.status = why;
+      return;
+    }
+    // variances at the table's half diagonal, then at the distances from that first fit.
+    PoseEstimate e = Fit(obs, keep, nullptr, nullptr, options_, TrackMethod::kRaw, t);
+    if (e.ok()) e = Fit(obs, keep, &e.pose, nullptr, options_, TrackMethod::kRaw, t);
     Record(e, TrackMethod::kRaw, t);
   }
 
@@ -273,7 +340,7 @@ class RobotTracker {
           obs[i].bearing_rad = WrapTwoPi(obs[i].bearing_rad + rel[i].z());
           obs[i].beacon_m -= Eigen::Vector2d(c * rel[i].x() - s * rel[i].y(), s * rel[i].x() + c * rel[i].y());
         }
-        e = Fit(obs, gate, has_guess ? &guess : nullptr, &rel, TrackMethod::kCompensated, t);
+        e = Fit(obs, Associate(obs, gate), has_guess ? &guess : nullptr, &rel, options_, TrackMethod::kCompensated, t);
         if (!e.ok()) break;
         guess = e.pose;
         has_guess = true;
@@ -374,6 +441,7 @@ class RobotTracker {
   Odometry odometry_;
   PoseEkf ekf_;
   PoseOptions options_;
+  PoseOptions consistency_;       // options_ without the outlier rejection (raw's assignments)
   double ekf_time_s_ = 0.0;
   PoseEstimate compensated_;      // the last compensated fix that was ok (the start pose
   double compensated_time_s_ = 0.0;  // at first) and its instant: the prior, with odometry

@@ -3,7 +3,9 @@
 // positioning algorithm"). Every robot of a scene follows its trajectory; its sweep, decoder
 // (engine/simulate.h) and odometry (engine/odometry.h) run over the match, and three
 // methods estimate its pose once per turn, at the turn's middle instant:
-//   raw          the turn's bearings triangulated as if taken at one instant (engine/pose.h);
+//   raw          the turn's bearings triangulated as if taken at one instant (engine/pose.h),
+//                one window per beacon when an ID repeats (a ghost carries its beacon's
+//                code): the assignment whose fit has clearly the least residual, else none;
 //   compensated  each bearing re-referenced to that instant with the odometry's relative
 //                motion (heading change added, beacon moved by the translation), then the
 //                same least squares with outlier rejection;
@@ -47,6 +49,7 @@ struct TrackBearing {
 struct MethodEstimate {
   bool ok = false;
   std::string status;            // "ok", a pose status, or why there is no estimate
+                                 // ("ambiguous": raw found two assignments fitting alike)
   Pose2 pose;
   double position_error_m = 0.0;
   double heading_error_rad = 0.0;  // wrapped to [-pi, pi)

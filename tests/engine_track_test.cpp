@@ -1,9 +1,10 @@
 // track.h: the three methods on tiny scenes where the answer is known (a robot standing
 // still: every method within millimetres of the truth; turning in place: the raw
-// triangulation's error is the rotation's, re-referencing removes it), and the issue's
+// triangulation's error is the rotation's, re-referencing removes it; with a mirror: raw
+// keeps one window per beacon, and gives no fix where a ghost fits as well), and the issue's
 // acceptance on scenes/match.json: the EKF beats the raw triangulation, the compensated
 // triangulation beats it while the robot rotates, and with four beacons or more in view no
-// ghost bearing enters a compensated or an EKF pose.
+// ghost bearing enters a compensated or an EKF pose, nor a raw one unless the robot rotates.
 #include "engine/track.h"
 
 #include <gtest/gtest.h>
@@ -75,6 +76,49 @@ TEST(Track, TurningInPlaceRawErrsByTheRotationAndCompensationRemovesIt) {
   // the heading at the turn's instant: raw is off by a fraction of the 9 deg, not the others.
   EXPECT_LT(comp.rms_heading_rad, DegToRad(0.4));
   EXPECT_LT(ekf.rms_heading_rad, DegToRad(0.4));
+}
+
+// FourBeacons with the bottom border shiny: the ghosts of B2, B3 and B4 carry their codes.
+SceneDef FourBeaconsAndAMirror(const Pose2& robot) {
+  SceneDef s = FourBeacons();
+  s.reflectors.push_back(ReflectorDef{"border", {0.0, 0.0}, {3.0, 0.0}, 0.3});
+  s.robots[0].pose = robot;
+  return s;
+}
+
+TEST(Track, RawKeepsOneWindowPerBeaconAndLeavesTheGhostsOut) {
+  // standing still with four beacons and three ghosts: of every assignment of one window per
+  // beacon the real one fits by far the best, the window the odometry prior would keep.
+  Pose2 p;
+  p.pos_m = {1.2, 0.5};
+  p.heading_rad = DegToRad(20.0);
+  const TrackResult r = Track(FourBeaconsAndAMirror(p));
+  ASSERT_TRUE(r.ok) << r.message;
+  const MethodSummary& raw = Of(r.all, TrackMethod::kRaw);
+  EXPECT_GT(r.all.ghosts_accepted, r.all.turns);
+  EXPECT_EQ(raw.failures, 0);
+  EXPECT_EQ(raw.ghosts_used, 0);
+  EXPECT_LT(raw.rms_position_m, 0.005);
+  EXPECT_NEAR(raw.rms_position_m, Of(r.all, TrackMethod::kCompensated).rms_position_m, 1e-9);
+}
+
+TEST(Track, RawOnTheCircleOfThreeBeaconsIsAmbiguousNotWrong) {
+  // on the circle through B1, B2 and B4 their bearings leave the position along it to B3:
+  // B3's ghost fits as well as B3, so raw gives no fix rather than one a metre off.
+  Pose2 p;
+  p.pos_m = {2.01, 0.76};
+  p.heading_rad = DegToRad(330.0);
+  const TrackResult r = Track(FourBeaconsAndAMirror(p));
+  ASSERT_TRUE(r.ok) << r.message;
+  int ambiguous = 0;
+  for (const TrackTurn& t : r.turns) {
+    const MethodEstimate& raw = t.methods[static_cast<size_t>(TrackMethod::kRaw)];
+    ambiguous += raw.status == "ambiguous";
+    for (const TrackBearing& b : t.bearings)
+      EXPECT_FALSE(b.kind == WindowKind::kGhost && b.used[static_cast<size_t>(TrackMethod::kRaw)]) << "turn " << t.turn;
+  }
+  EXPECT_GT(ambiguous, 0);
+  EXPECT_EQ(Of(r.all, TrackMethod::kRaw).ghosts_used, 0);
 }
 
 TEST(Track, SameSceneSameNumbers) {
@@ -149,20 +193,45 @@ TEST_F(MatchScene, CompensationBeatsRawWhileRotating) {
 }
 
 TEST_F(MatchScene, NoGhostInAPoseWithFourBeaconsInView) {
-  // checked turn by turn, bearing by bearing, against the truth of each window.
-  int four_visible = 0;
+  // checked turn by turn, bearing by bearing, against the truth of each window. Raw has no
+  // motion model: while the robot rotates its real bearings disagree by the turn's rotation
+  // and a ghost assignment can fit them better (docs/motion.md: one bearing, yellow1 turn
+  // 506 at 95 deg/s), so raw is held to none while not rotating and to that bound otherwise.
+  int four_visible = 0, raw_rotating = 0;
   for (const TrackTurn& t : result_->turns) {
     if (t.beacons_seen < 4) continue;
     ++four_visible;
+    const bool rotating = std::abs(t.yaw_rate_rad_per_s) >= scene_->tracking.rotating_rad_per_s;
     for (const TrackBearing& b : t.bearings) {
       if (b.kind != WindowKind::kGhost) continue;
       EXPECT_FALSE(b.used[static_cast<size_t>(TrackMethod::kCompensated)]) << "turn " << t.turn << " robot " << t.robot;
       EXPECT_FALSE(b.used[static_cast<size_t>(TrackMethod::kEkf)]) << "turn " << t.turn << " robot " << t.robot;
+      const bool raw = b.used[static_cast<size_t>(TrackMethod::kRaw)];
+      EXPECT_FALSE(raw && !rotating) << "turn " << t.turn << " robot " << t.robot;
+      raw_rotating += raw && rotating;
     }
   }
   EXPECT_GT(four_visible, 1000);
+  EXPECT_LE(raw_rotating, 1);
+  EXPECT_EQ(Of(result_->all, TrackMethod::kRaw).ghosts_used_four_visible, raw_rotating);
   EXPECT_EQ(Of(result_->all, TrackMethod::kCompensated).ghosts_used_four_visible, 0);
   EXPECT_EQ(Of(result_->all, TrackMethod::kEkf).ghosts_used_four_visible, 0);
+}
+
+TEST_F(MatchScene, RawGivesNoFixRatherThanAnAmbiguousOne) {
+  // a turn whose two best assignments fit alike gets no raw fix; with four beacons in view
+  // that happens near a circle through three of them (or while moving), rarely.
+  int ambiguous = 0, four_ambiguous = 0, four_visible = 0;
+  for (const TrackTurn& t : result_->turns) {
+    const bool a = t.methods[static_cast<size_t>(TrackMethod::kRaw)].status == "ambiguous";
+    ambiguous += a;
+    if (t.beacons_seen < 4) continue;
+    ++four_visible;
+    four_ambiguous += a;
+  }
+  EXPECT_GT(ambiguous, 0);
+  EXPECT_LT(four_ambiguous, four_visible / 10);
+  EXPECT_LE(Of(result_->all, TrackMethod::kRaw).failures, result_->all.turns / 5);
 }
 
 }  // namespace

@@ -66,6 +66,8 @@ TEST(TrackCli, MatchSceneMeetsTheAcceptance) {
   EXPECT_LT(m["compensated"]["rms_position_rotating_mm"].get<double>(), m["raw"]["rms_position_rotating_mm"].get<double>());
   EXPECT_EQ(m["compensated"]["ghosts_used_four_visible"], 0);
   EXPECT_EQ(m["ekf"]["ghosts_used_four_visible"], 0);
+  // raw: one ghost bearing while rotating (docs/motion.md), none otherwise.
+  EXPECT_LE(m["raw"]["ghosts_used_four_visible"].get<int>(), 1);
   EXPECT_GT(s["ghosts_accepted"].get<int>(), 0);
 }
 
