@@ -100,6 +100,21 @@ int RunSelected(const CLI::App& app) {
   return kExitBadInput;
 }
 
+int RunReportingErrors(const std::function<int()>& fn) {
+  try {
+    return fn();
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "beams: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const RuntimeFailure& e) {
+    std::fprintf(stderr, "beams: %s\n", e.what());
+    return kExitFailure;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "beams: internal error: %s\n", e.what());
+    return kExitFailure;
+  }
+}
+
 SceneDef LoadSceneOrThrow(const std::string& path) {
   SceneLoadResult r = LoadScene(path);
   if (!r.ok) throw InputError(r.message);

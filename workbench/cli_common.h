@@ -66,6 +66,9 @@ void AddCommand(CLI::App& app, const std::string& name, const std::string& help,
                 const std::function<Command(CLI::App*)>& setup);
 // run the command of the subcommand that was parsed; its exit code.
 int RunSelected(const CLI::App& app);
+// runs `fn` and turns an InputError (exit 2), a RuntimeFailure or any other exception
+// (exit 1) into its one-line message on stderr.
+int RunReportingErrors(const std::function<int()>& fn);
 
 // Ctrl-C (SIGINT) and SIGTERM: the temporary files of every open AtomicFile are removed,
 // the last progress line is printed ("beams: interrupted: 37 of 400 windows done"), and

@@ -1,7 +1,6 @@
 // `beams`: the command-line workbench for BeAMS (see README.md and docs/).
 #include <CLI/CLI.hpp>
 #include <cstdio>
-#include <exception>
 
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
@@ -36,16 +35,5 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kExitBadInput;
   }
-  try {
-    return RunSelected(app);
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "beams: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const RuntimeFailure& e) {
-    std::fprintf(stderr, "beams: %s\n", e.what());
-    return kExitFailure;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "beams: internal error: %s\n", e.what());
-    return kExitFailure;
-  }
+  return RunReportingErrors([&app] { return RunSelected(app); });
 }

@@ -25,23 +25,11 @@ Stamp Look(const std::string& path) {
           static_cast<long long>(st.st_ino)};
 }
 
-int RunOnce(const std::function<int()>& once) {
-  try {
-    return once();
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "beams: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const RuntimeFailure& e) {
-    std::fprintf(stderr, "beams: %s\n", e.what());
-    return kExitFailure;
-  }
-}
-
 }  // namespace
 
 int WatchFile(const std::string& path, const std::function<int()>& once) {
   Stamp seen = Look(path);
-  RunOnce(once);
+  RunReportingErrors(once);
   std::fprintf(stderr, "beams: watching %s for changes (Ctrl-C stops)\n", path.c_str());
   for (;;) {
     std::this_thread::sleep_for(std::chrono::milliseconds(kWatchPollMs));
@@ -56,7 +44,7 @@ int WatchFile(const std::string& path, const std::function<int()>& once) {
       std::fprintf(stderr, "beams: %s is gone; still watching\n", path.c_str());
       continue;
     }
-    RunOnce(once);
+    RunReportingErrors(once);
     std::fflush(stdout);
   }
 }

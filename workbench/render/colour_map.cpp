@@ -13,7 +13,10 @@ constexpr Rgb kViridis[9] = {{0.267, 0.005, 0.329}, {0.283, 0.141, 0.458}, {0.25
                              {0.135, 0.659, 0.518}, {0.267, 0.749, 0.441}, {0.478, 0.821, 0.318}};
 constexpr Rgb kViridisEnd{0.993, 0.906, 0.144};
 
-double Nice(double v, bool up) {
+}  // namespace
+
+double NiceNumber(double v, bool up) {
+  if (!(v > 0)) return v;
   const double e = std::pow(10.0, std::floor(std::log10(v)));
   const double steps[] = {1.0, 2.0, 5.0, 10.0};
   if (up) {
@@ -25,8 +28,6 @@ double Nice(double v, bool up) {
     if (steps[i] * e <= v * (1 + 1e-9)) return steps[i] * e;
   return e;
 }
-
-}  // namespace
 
 Rgb MapColourAt(double t) {
   t = std::clamp(t, 0.0, 1.0);
@@ -55,11 +56,11 @@ void ChooseMapRange(double data_min, double data_max, double* lo, double* hi, bo
   data_min = std::clamp(data_min, 1e-6, data_max);
   *log = data_max / data_min > 20.0;
   if (*log) {
-    *lo = Nice(data_min, false);
-    *hi = Nice(data_max, true);
+    *lo = NiceNumber(data_min, false);
+    *hi = NiceNumber(data_max, true);
   } else {
     *lo = 0.0;
-    *hi = Nice(data_max, true);
+    *hi = NiceNumber(data_max, true);
   }
   if (!(*hi > *lo)) *hi = *lo * 2 + 1e-6;
 }
@@ -72,7 +73,7 @@ std::vector<double> MapTicks(double lo, double hi, bool log) {
         if (s * e >= lo * 0.9999 && s * e <= hi * 1.0001) out.push_back(s * e);
     return out;
   }
-  const double step = Nice((hi - lo) / 5.0, true);
+  const double step = NiceNumber((hi - lo) / 5.0, true);
   for (double v = lo; v <= hi * 1.0001 + 1e-12; v += step) out.push_back(std::abs(v) < 1e-12 ? 0.0 : v);
   return out;
 }

@@ -17,6 +17,8 @@ Rgb MapColour(double v, double lo, double hi, bool log);
 // a readable range around [min, max] of the data: 1-2-5 bounds, log when they span more
 // than a factor 20.
 void ChooseMapRange(double data_min, double data_max, double* lo, double* hi, bool* log);
+// a 1-2-5 number at or above v (up) or at or below it (down); v itself when not > 0.
+double NiceNumber(double v, bool up);
 // tick values inside [lo, hi]: 1-2-5 steps (log) or 4-8 even steps (linear).
 std::vector<double> MapTicks(double lo, double hi, bool log);
 

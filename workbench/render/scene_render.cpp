@@ -49,20 +49,6 @@ std::string Fmt(const char* f, double v) {
   return buf;
 }
 
-// a 1-2-5 number at or above v (rounded up) or below (rounded down).
-double Nice(double v, bool up) {
-  if (!(v > 0)) return v;
-  const double e = std::pow(10.0, std::floor(std::log10(v)));
-  const double steps[] = {1.0, 2.0, 5.0, 10.0};
-  if (up) {
-    for (double s : steps)
-      if (s * e >= v * (1 - 1e-9)) return s * e;
-    return 10.0 * e;
-  }
-  for (int i = 3; i >= 0; --i)
-    if (steps[i] * e <= v * (1 + 1e-9)) return steps[i] * e;
-  return e;
-}
 
 // the pixel sizes of one image: fonts and marks scale with the image height.
 struct Metrics {
@@ -171,7 +157,7 @@ void DrawTable(View& v, const Ctx& c) {
 // a metric scale bar in the view's lower-right corner.
 void DrawScaleBar(View& v, const Ctx& c, Rgb ink) {
   const double span_m = v.max_m().x() - v.min_m().x();
-  const double len_m = Nice(0.18 * span_m, false);
+  const double len_m = NiceNumber(0.18 * span_m, false);
   const Vector2d end = v.max_m() + Vector2d(-v.M(16 * c.m.s), 0.0);
   const Vector2d right{end.x(), v.min_m().y() + v.M(18 * c.m.s)};
   const Vector2d left = right - Vector2d(len_m, 0.0);
