@@ -27,6 +27,11 @@ endif()
 if(BEAMS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # GCC's flow analysis misfires on libstdc++'s <regex> under the sanitizers' instrumentation
+  # ("may be used uninitialized" inside std::function; GCC documents false positives there).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(beams_warnings INTERFACE -Wno-maybe-uninitialized)
+  endif()
 endif()
 if(BEAMS_FUZZ)
   # the fuzz build: engine + fuzzers, nothing that needs VTK.

@@ -35,15 +35,16 @@ fuzz: deps
 	@cmake --build build-fuzz -j $(JOBS)
 	./scripts/run-fuzzers build-fuzz $(FUZZ_SECONDS)
 
-# the unit suite under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/; -O1 -g1
-# and no benchmarks, to keep the build short; leaks off: VTK and Mesa keep theirs).
+# the whole suite under AddressSanitizer + UndefinedBehaviorSanitizer + LeakSanitizer
+# (build-asan/; -O1 -g1 and no benchmarks, to keep the build short; tests/lsan.supp lists
+# the system libraries' own process-lifetime allocations).
 sanitize: deps
 	@cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
 	  -DBEAMS_SANITIZE=ON -DBEAMS_BENCH=OFF $(CMAKE_FLAGS) \
 	  > build-asan.configure.log 2>&1 || (cat build-asan.configure.log; exit 1)
 	@cmake --build build-asan -j $(JOBS)
-	cd build-asan && ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-	  ctest --output-on-failure -j $(JOBS) -LE nosanitize
+	cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp ctest --output-on-failure -j $(JOBS)
 
 clean:
 	rm -rf $(BUILD) $(BUILD).configure.log build-fuzz build-asan *.configure.log

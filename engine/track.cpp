@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "engine/odometry.h"
 #include "engine/simulate.h"
@@ -535,6 +536,31 @@ TrackResult Track(const SceneDef& scene, const TrackOptions& options) {
   if (!(duration > 0.0))
     for (const RobotDef& r : scene.robots) duration = std::max(duration, Trajectory(r).duration_s());
   const double turn_s = scene.sensor.turn_s();
+  // the run's size, checked before anything is allocated.
+  double readings = 0.0;
+  const double tracked = options.robot >= 0 ? 1.0 : static_cast<double>(scene.robots.size());
+  for (size_t r = 0; r < scene.robots.size(); ++r)
+    if (options.robot < 0 || static_cast<int>(r) == options.robot)
+      readings += std::ceil(duration * scene.robots[r].odometry.rate_hz);
+  if (readings > kMaxOdometryReadings) {
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "tracking.duration_s (or --duration): %g s of odometry at the robots' rate_hz is %.3g readings; at "
+                  "most %.0e (a shorter run, fewer robots or a lower odometry.rate_hz)",
+                  duration, readings, kMaxOdometryReadings);
+    result.message = text;
+    return result;
+  }
+  const double kept = tracked * std::floor(duration / turn_s);
+  if (options.keep_turns && kept > kMaxKeptTrackTurns) {
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "tracking.duration_s (or --duration): %g s is %.3g robot-turns to keep; at most %.0e with per-turn "
+                  "output (--summary keeps none)",
+                  duration, kept, kMaxKeptTrackTurns);
+    result.message = text;
+    return result;
+  }
   result.turns_per_robot = std::max(1, static_cast<int>(std::floor(duration / turn_s)));
   result.duration_s = std::max(duration, turn_s);
 

@@ -110,6 +110,13 @@ struct TrackResult {
   TrackSummary all;                    // every tracked robot together
 };
 
+// what one run may hold (issue 8: limits), refused up front with a message: the odometry
+// readings of the tracked robots (duration x rate_hz each, ~64 bytes a reading, kept for
+// the re-referencing), and the per-turn records kept for the output (~2.6 kB a robot-turn
+// with its JSON; keep_turns = false keeps none).
+inline constexpr double kMaxOdometryReadings = 1e7;
+inline constexpr double kMaxKeptTrackTurns = 2e5;
+
 TrackResult Track(const SceneDef& scene, const TrackOptions& options = {});
 
 // the instant a turn's estimates refer to: the middle of the turn.

@@ -145,6 +145,25 @@ TEST(Track, BadRequestsAreRefusedWithAMessage) {
   EXPECT_FALSE(Track(s).ok);
 }
 
+TEST(Track, AbsurdRunsAreRefusedBeforeAnyWork) {
+  SceneDef s = FourBeacons();
+  TrackOptions o;
+  // 1e5 s of one robot's odometry at 100 Hz: 1e7 readings is the most; 1e5 s + 1 s is over.
+  o.duration_s = 1e5 + 1.0;
+  o.keep_turns = false;
+  TrackResult r = Track(s, o);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.message.find("1e+07 readings; at most 1e+07"), std::string::npos) << r.message;
+  EXPECT_TRUE(r.turns.empty());
+  // 2e5 kept robot-turns: 1e4 s of one robot is 1e5 turns (kept), 3e4 s is 3e5 (refused) but
+  // runs with keep_turns off (summaries only, constant memory).
+  o.duration_s = 3e4;
+  o.keep_turns = true;
+  r = Track(s, o);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.message.find("robot-turns to keep; at most 2e+05"), std::string::npos) << r.message;
+}
+
 class MatchScene : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {

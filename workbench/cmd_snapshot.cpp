@@ -13,6 +13,7 @@ namespace beams::cli {
 namespace {
 
 struct SnapshotCompareOptions {
+  std::string action;  // "compare", the only one
   std::string expected_path;
   std::string actual_path;
   std::string diff_path;
@@ -52,8 +53,7 @@ void RegisterSnapshot(CLI::App& app) {
   AddCommand(app, "snapshot", "snapshot images: `snapshot compare A.png B.png` (exit 0 same, 1 different, 2 bad input)",
              [](CLI::App* cmd) {
                auto opt = std::make_shared<SnapshotCompareOptions>();
-               auto action = std::make_shared<std::string>();
-               cmd->add_option("action", *action, "compare")->required()->check(CLI::IsMember({"compare"}));
+               cmd->add_option("action", opt->action, "compare")->required()->check(CLI::IsMember({"compare"}));
                cmd->add_option("expected", opt->expected_path, "reference PNG (e.g. snapshots/eurobot.png)")->required();
                cmd->add_option("actual", opt->actual_path, "PNG to check")->required();
                cmd->add_option("--diff", opt->diff_path, "write a diff image (differing pixels in red, region framed)");

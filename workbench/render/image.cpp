@@ -64,23 +64,26 @@ std::string EncodePng(const RgbaImage& image) {
   return out;
 }
 
-bool DecodePng(const std::string& bytes, RgbaImage* image, std::string* why) {
-  std::string error = "not a PNG file";
-  if (bytes.size() < 8 || png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8) != 0) {
-    if (why) *why = error;
-    return false;
-  }
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &error, PngError, PngWarning);
-  png_infop info = png_create_info_struct(png);
-  ReadCursor cursor{&bytes, 0};
+namespace {
+
+// what a decode builds, owned by the caller's frame: the function that calls setjmp keeps
+// only pointers set before it, so a longjmp out of libpng leaves no C++ object half-changed
+// (C11 7.13.2.1; GCC's -Wclobbered).
+struct PngDecode {
+  ReadCursor cursor;
+  std::string error;
   RgbaImage out;
   std::vector<png_bytep> rows;
+};
+
+bool DecodeInto(PngDecode* d) {
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &d->error, PngError, PngWarning);
+  png_infop info = png_create_info_struct(png);
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_read_struct(&png, &info, nullptr);
-    if (why) *why = "bad PNG data: " + error;
     return false;
   }
-  png_set_read_fn(png, &cursor, ReadBytes);
+  png_set_read_fn(png, &d->cursor, ReadBytes);
   png_read_info(png, info);
   // expand everything to 8-bit RGBA.
   const png_byte colour = png_get_color_type(png, info);
@@ -92,16 +95,33 @@ bool DecodePng(const std::string& bytes, RgbaImage* image, std::string* why) {
   if (!(colour & PNG_COLOR_MASK_ALPHA) && !png_get_valid(png, info, PNG_INFO_tRNS))
     png_set_add_alpha(png, 0xff, PNG_FILLER_AFTER);
   png_read_update_info(png, info);
-  out.width = static_cast<int>(png_get_image_width(png, info));
-  out.height = static_cast<int>(png_get_image_height(png, info));
-  if (png_get_rowbytes(png, info) != static_cast<size_t>(out.width) * 4) png_error(png, "unsupported pixel layout");
-  out.rgba.resize(static_cast<size_t>(out.width) * out.height * 4);
-  rows.resize(static_cast<size_t>(out.height));
-  for (int y = 0; y < out.height; ++y) rows[static_cast<size_t>(y)] = out.rgba.data() + static_cast<size_t>(y) * out.width * 4;
-  png_read_image(png, rows.data());
+  d->out.width = static_cast<int>(png_get_image_width(png, info));
+  d->out.height = static_cast<int>(png_get_image_height(png, info));
+  if (png_get_rowbytes(png, info) != static_cast<size_t>(d->out.width) * 4) png_error(png, "unsupported pixel layout");
+  d->out.rgba.resize(static_cast<size_t>(d->out.width) * d->out.height * 4);
+  d->rows.resize(static_cast<size_t>(d->out.height));
+  for (int y = 0; y < d->out.height; ++y)
+    d->rows[static_cast<size_t>(y)] = d->out.rgba.data() + static_cast<size_t>(y) * d->out.width * 4;
+  png_read_image(png, d->rows.data());
   png_read_end(png, nullptr);
   png_destroy_read_struct(&png, &info, nullptr);
-  *image = std::move(out);
+  return true;
+}
+
+}  // namespace
+
+bool DecodePng(const std::string& bytes, RgbaImage* image, std::string* why) {
+  if (bytes.size() < 8 || png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8) != 0) {
+    if (why) *why = "not a PNG file";
+    return false;
+  }
+  PngDecode d;
+  d.cursor.bytes = &bytes;
+  if (!DecodeInto(&d)) {
+    if (why) *why = "bad PNG data: " + d.error;
+    return false;
+  }
+  *image = std::move(d.out);
   return true;
 }
 

@@ -4,6 +4,8 @@
 #include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
 #include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkRendererCollection.h>
 #include <vtkSmartPointer.h>
 
 #include <cstring>
@@ -125,6 +127,20 @@ bool OffscreenWindow::Resize(int width, int height, std::string* why) {
 int OffscreenWindow::width() const { return impl_->width; }
 int OffscreenWindow::height() const { return impl_->height; }
 vtkGenericOpenGLRenderWindow* OffscreenWindow::window() const { return impl_->window; }
+
+void OffscreenWindow::DropRenderer(vtkRenderer* renderer) {
+  vtkGenericOpenGLRenderWindow* win = impl_->window;
+  if (!win) return;
+  vtkRendererCollection* all = win->GetRenderers();
+  if (renderer) {
+    renderer->ReleaseGraphicsResources(win);
+    all->RemoveItem(renderer);
+    return;
+  }
+  all->InitTraversal();
+  while (vtkRenderer* r = all->GetNextItem()) r->ReleaseGraphicsResources(win);
+  all->RemoveAllItems();
+}
 
 bool OffscreenWindow::MakeCurrent(std::string* why) {
   if (impl_->context && impl_->Bind()) return true;

@@ -12,6 +12,7 @@
 #include "workbench/render/image.h"
 
 class vtkGenericOpenGLRenderWindow;
+class vtkRenderer;
 
 namespace beams::render {
 
@@ -33,6 +34,11 @@ class OffscreenWindow {
 
   // the VTK window: add renderers to it, give it to an interactor or a vtkContextView.
   vtkGenericOpenGLRenderWindow* window() const;
+
+  // take a renderer out of the window for good, its GL resources released first: VTK 9.1's
+  // order-independent translucency pass frees its final-blend quad only there, so a renderer
+  // dropped without it leaks that quad (and its GL objects) every frame. nullptr: all of them.
+  void DropRenderer(vtkRenderer* renderer);
 
   // make the context current (before any VTK call that may touch GL).
   bool MakeCurrent(std::string* why);

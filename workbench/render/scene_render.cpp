@@ -606,7 +606,7 @@ bool SceneRenderer::Compose(const SceneFrame& frame, const RenderOptions& option
   if (!window_->Init(W, H, why)) return false;
   vtkGenericOpenGLRenderWindow* win = window_->window();
   // a new frame: drop the previous frame's renderers.
-  win->GetRenderers()->RemoveAllItems();
+  window_->DropRenderer(nullptr);
 
   const Metrics m(W, H);
   Ctx c{frame, options, m};

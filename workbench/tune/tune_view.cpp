@@ -736,7 +736,7 @@ void TuneView::Refresh() {
 void TuneView::ComposeOverlay() {
   Impl& m = *impl_;
   vtkGenericOpenGLRenderWindow* win = m.renderer.window()->window();
-  if (m.hud) win->GetRenderers()->RemoveItem(m.hud);
+  if (m.hud) m.renderer.window()->DropRenderer(m.hud);
   win->GetRenderers()->RemoveItem(m.widgets);
   // the widgets over the scene, the HUD and the help over the widgets.
   win->AddRenderer(m.widgets);
