@@ -23,6 +23,9 @@ constexpr int kLostTurns = 10;
 // raw keeps the best assignment of windows to beacons when its normalised residual is below
 // this fraction of the next best's (and the next best fails the outlier gate).
 constexpr double kAssignmentRatio = 0.1;
+// how far off the table an assignment's fit may fall and still compete (the robot is on
+// the table; noise near a border may put a true fix a little outside).
+constexpr double kOffTableMargin_m = 0.1;
 
 // the variance of a bearing at a distance; a beacon out of range there gets its variance
 // at the clamped minimum distance (it was seen, so it is in range somewhere near).
@@ -250,7 +253,7 @@ class RobotTracker {
   // one window per beacon when a beacon is decoded twice (a ghost carries its beacon's code;
   // a second pass; an IR burst): every such assignment of the four or more distinct beacons
   // is fitted without rejection (variances at the table's half diagonal; a fit that does not
-  // settle on an observable pose does not compete), and the one with the least normalised
+  // settle on an observable pose, or settles off the table, does not compete), and the one with the least normalised
   // residual (chi2 per degree of freedom) is kept when the next best fails the outlier gate
   // and the best is below kAssignmentRatio of it. Scale-free: while the robot turns even the
   // real bearings disagree by the turn's rotation, so a sigma gate on the best would reject
@@ -279,7 +282,10 @@ class RobotTracker {
     for (;;) {
       for (size_t g = 0; g < windows.size(); ++g) pick[g] = windows[g][choice[g]];
       const PoseEstimate e = Fit(obs, pick, nullptr, nullptr, consistency_, TrackMethod::kRaw, t);
-      const double residual = e.ok() ? e.chi2 / dof : INFINITY;
+      const bool on_table = e.pose.pos_m.x() > -kOffTableMargin_m && e.pose.pos_m.y() > -kOffTableMargin_m &&
+                            e.pose.pos_m.x() < scene_.table.width_m + kOffTableMargin_m &&
+                            e.pose.pos_m.y() < scene_.table.height_m + kOffTableMargin_m;
+      const double residual = e.ok() && on_table ? e.chi2 / dof : INFINITY;
       if (!e.ok()) *why = ToString(e.status);
       if (residual < best) {
         second = best;
