@@ -186,8 +186,8 @@ double Objective(PlacementObjective objective, const PrecisionMap& map, double c
 // the search's view of one placement: its score (kInfeasible + violations when infeasible).
 class Scorer {
  public:
-  Scorer(const SceneDef& scene, PlacementObjective objective, double grid_m)
-      : scene_(scene), objective_(objective), eval_(scene_, MapOptions(scene_, grid_m)) {
+  Scorer(const SceneDef& scene, PlacementObjective objective, double grid_m, double collision_margin_rad)
+      : scene_(scene), objective_(objective), eval_(scene_, MapOptions(scene_, grid_m, collision_margin_rad)) {
     border_ = BorderPoints(scene, kSearchBorderSamplesPerM);
   }
 
@@ -214,9 +214,10 @@ class Scorer {
   }
   int evaluations() const { return evaluations_; }
 
-  static PrecisionMapOptions MapOptions(const SceneDef& scene, double grid_m) {
+  static PrecisionMapOptions MapOptions(const SceneDef& scene, double grid_m, double collision_margin_rad) {
     PrecisionMapOptions o = PrecisionMapOptionsFrom(scene);
     o.cell_m = grid_m;
+    o.collision_margin_rad = collision_margin_rad;
     return o;
   }
 
@@ -433,6 +434,7 @@ bool PlacementOptions::Validate(std::string* why) const {
   if (!(final_grid_m >= 0.001 && final_grid_m <= 1.0)) return fail("final grid: expected 1 mm to 1 m");
   if (!(candidate_step_m >= 0.005 && candidate_step_m <= 1.0)) return fail("candidate step: expected 5 mm to 1 m");
   if (max_sweeps < 1 || starts < 0) return fail("sweeps >= 1 and starts >= 0");
+  if (!(collision_margin_rad >= 0.0 && collision_margin_rad <= DegToRad(10.0))) return fail("collision margin: expected 0 to 10 deg");
   return true;
 }
 
@@ -441,6 +443,7 @@ PlacementOptions PlacementOptionsFrom(const SceneDef& scene) {
   o.objective = scene.placement.objective;
   o.beacons = scene.placement.beacons;
   o.search_grid_m = scene.placement.search_grid_m;
+  o.collision_margin_rad = scene.placement.collision_margin_rad;
   o.final_grid_m = scene.positioning.grid_m;
   return o;
 }
@@ -465,10 +468,10 @@ SceneDef WithBeacons(const SceneDef& scene, const std::vector<Eigen::Vector2d>& 
 }
 
 PlacementScore ScorePlacement(const SceneDef& scene, const std::vector<Eigen::Vector2d>& beacons_m,
-                              PlacementObjective objective, double grid_m) {
+                              PlacementObjective objective, double grid_m, double collision_margin_rad) {
   const SceneDef s = WithBeacons(scene, beacons_m);
   PlacementScore score;
-  const PrecisionEvaluator eval(s, Scorer::MapOptions(s, grid_m));
+  const PrecisionEvaluator eval(s, Scorer::MapOptions(s, grid_m, collision_margin_rad));
   PrecisionMap map;
   eval.Compute(beacons_m.data(), &map);
   score.summary = map.summary;
@@ -510,6 +513,8 @@ PlacementScore ScorePlacement(const SceneDef& scene, const std::vector<Eigen::Ve
   if (score.min_visible < 3) score.violation = "fewer than 3 beacons in range somewhere on the table";
   else if (ray || score.min_separation_margin_rad < 0.0)
     score.violation = "two beacons' windows merge somewhere on the table (code collision)";
+  else if (score.min_separation_margin_rad < collision_margin_rad)
+    score.violation = "two beacons' windows come closer than the collision margin somewhere on the table";
   else if (map.summary.too_few_cells > 0) score.violation = "fewer than 3 usable beacons somewhere on the table";
   score.feasible = score.violation.empty();
   return score;
@@ -569,7 +574,7 @@ PlacementResult OptimizePlacement(const SceneDef& scene, const PlacementOptions&
   }
   work = WithBeacons(work, start);
 
-  Scorer scorer(work, options.objective, options.search_grid_m);
+  Scorer scorer(work, options.objective, options.search_grid_m, options.collision_margin_rad);
   Search search{work, work.placement, candidates, scorer};
   // starts: the scene's placement when it is inside the region, then spreads of the
   // candidates rotated by a fraction of their spacing.
@@ -617,16 +622,17 @@ PlacementResult OptimizePlacement(const SceneDef& scene, const PlacementOptions&
 
   std::vector<Eigen::Vector2d> original;
   for (const BeaconDef& b : scene.beacons) original.push_back(b.pos_m);
-  r.original = ScorePlacement(scene, original, options.objective, options.final_grid_m);
+  r.original = ScorePlacement(scene, original, options.objective, options.final_grid_m, options.collision_margin_rad);
   r.start_m = start;
-  r.start = ScorePlacement(work, start, options.objective, options.final_grid_m);
+  r.start = ScorePlacement(work, start, options.objective, options.final_grid_m, options.collision_margin_rad);
   const bool start_ok = start_in_region && r.start.feasible;
   r.best_m = start;
   r.best = r.start;
   // the best local optimum that passes the fine check and beats the start (never worse).
   for (const auto& [score, x] : found) {
     if (score >= kInfeasible) break;
-    const PlacementScore fine = ScorePlacement(work, x, options.objective, options.final_grid_m);
+    const PlacementScore fine =
+        ScorePlacement(work, x, options.objective, options.final_grid_m, options.collision_margin_rad);
     if (!fine.feasible) continue;
     if (!start_ok || fine.objective_mm < r.start.objective_mm) {
       r.best_m = x;

@@ -42,6 +42,7 @@ struct PlacementOptions {
   double candidate_step_m = 0.1;   // spacing of the candidate spots in a band or polygon
   int max_sweeps = 6;            // coordinate-descent sweeps per start
   int starts = 4;                // deterministic starting placements besides the scene's
+  double collision_margin_rad = 0.0;  // keep every pair's bearing gap this far above the collision limit
 
   bool Validate(std::string* why) const;
 };
@@ -64,7 +65,7 @@ struct PlacementScore {
 // every mm for collisions); with kMax and 3 beacons whose circle crosses the table, the
 // objective is singular_sigma_m.
 PlacementScore ScorePlacement(const SceneDef& scene, const std::vector<Eigen::Vector2d>& beacons_m,
-                              PlacementObjective objective, double grid_m);
+                              PlacementObjective objective, double grid_m, double collision_margin_rad = 0.0);
 
 enum class PlacementStatus { kOk, kInvalidRegion, kInvalidOptions, kNoFeasible };
 const char* ToString(PlacementStatus status);

@@ -28,6 +28,7 @@ bool PrecisionMapOptions::Validate(std::string* why) const {
   if (!(threshold_m > 0.0 && std::isfinite(threshold_m))) return fail("threshold: expected a number > 0");
   if (!(singular_sigma_m > 0.0 && std::isfinite(singular_sigma_m))) return fail("singular sigma: expected a number > 0");
   if (!(bearing_sigma_rad >= 0.0 && std::isfinite(bearing_sigma_rad))) return fail("bearing sigma: expected >= 0");
+  if (!(collision_margin_rad >= 0.0 && collision_margin_rad <= DegToRad(10.0))) return fail("collision margin: expected 0 to 10 deg");
   return true;
 }
 
@@ -44,7 +45,7 @@ PrecisionEvaluator::PrecisionEvaluator(const SceneDef& scene, const PrecisionMap
     : options_(options) {
   nx_ = static_cast<int>(GridCellsAlong(scene.table.width_m, options.cell_m));
   ny_ = static_cast<int>(GridCellsAlong(scene.table.height_m, options.cell_m));
-  separation_rad_ = SeparationAngle_rad(scene.sensor);
+  separation_rad_ = SeparationAngle_rad(scene.sensor) + options.collision_margin_rad;
   SceneDef model = scene;
   model.positioning.bearing_sigma_rad = options.bearing_sigma_rad;
   const size_t nb = scene.beacons.size();

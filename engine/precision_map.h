@@ -37,6 +37,7 @@ struct PrecisionMapOptions {
   double threshold_m = 0.005;     // summary: share of the table with a semi-major axis under this
   double singular_sigma_m = 1.0;  // a 1-sigma semi-major axis above this is flagged singular
   double bearing_sigma_rad = 0.0;  // > 0: one sigma for every bearing (overrides the model)
+  double collision_margin_rad = 0.0;  // a pair closer than the collision limit plus this collides
 
   bool Validate(std::string* why) const;
 };

@@ -301,6 +301,7 @@ void ParsePlacement(JsonReader r, PlacementDef* d) {
   else if (objective == "mean") d->objective = PlacementObjective::kMean;
   else throw JsonError{r.Child("objective"), "\"max\", \"p95\" or \"mean\"", "\"" + objective + "\""};
   d->search_grid_m = 1e-3 * r.Number("search_grid_mm", 1e3 * d->search_grid_m, 5.0, 1000.0);
+  d->collision_margin_rad = DegToRad(r.Number("collision_margin_deg", RadToDeg(d->collision_margin_rad), 0.0, 10.0));
   r.Finish();
 }
 
@@ -601,6 +602,7 @@ std::string SceneToJson(const SceneDef& s) {
   placement["beacons"] = pl.beacons;
   placement["objective"] = ToString(pl.objective);
   placement["search_grid_mm"] = Clean(1e3 * pl.search_grid_m);
+  placement["collision_margin_deg"] = Clean(RadToDeg(pl.collision_margin_rad));
   j["placement"] = placement;
   MotionToJson(s, &j);
   return j.dump(2) + "\n";

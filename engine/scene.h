@@ -134,6 +134,7 @@ struct PlacementDef {
   int beacons = 0;                            // 0: as many as the scene has
   PlacementObjective objective = PlacementObjective::kP95;
   double search_grid_m = 0.05;  // map cell while searching (the result is re-checked finely)
+  double collision_margin_rad = 0.0;  // bearing gap kept beyond the collision limit (noise room)
 };
 
 // how the scene is drawn (the "render" section, workbench/render/ and docs/rendering.md):

@@ -107,6 +107,28 @@ TEST(Placement, OptimiserNeverWorseAndFeasible) {
   }
 }
 
+TEST(Placement, CollisionMarginKeepsPairsApart) {
+  // on the EUROBOT band the p95 optimum hugs the collision limit (docs/positioning.md: 0.003
+  // deg of margin); with a 1 deg margin asked for, every pair keeps at least 1 deg anywhere.
+  SceneDef s = DefaultScene();
+  PlacementOptions o;
+  o.objective = PlacementObjective::kP95;
+  o.search_grid_m = 0.1;
+  o.final_grid_m = 0.05;
+  const PlacementResult free = OptimizePlacement(s, o);
+  ASSERT_EQ(free.status, PlacementStatus::kOk) << free.message;
+  o.collision_margin_rad = DegToRad(1.0);
+  const PlacementResult kept = OptimizePlacement(s, o);
+  ASSERT_EQ(kept.status, PlacementStatus::kOk) << kept.message;
+  EXPECT_TRUE(kept.best.feasible) << kept.best.violation;
+  EXPECT_GE(kept.best.min_separation_margin_rad, DegToRad(1.0));
+  EXPECT_LE(kept.best.objective_mm, kept.start.objective_mm);
+  // a placement under the margin is reported as such.
+  const PlacementScore tight = ScorePlacement(s, free.best_m, o.objective, 0.05, DegToRad(30.0));
+  EXPECT_FALSE(tight.feasible);
+  EXPECT_NE(tight.violation.find("collision margin"), std::string::npos) << tight.violation;
+}
+
 TEST(Placement, OptimiserIsDeterministicAndAddsBeacons) {
   const SceneDef s = CandidateScene();
   PlacementOptions o;

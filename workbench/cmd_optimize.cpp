@@ -19,6 +19,7 @@ struct OptimizeOptions {
   std::string scene_path;
   int beacons = 0;
   std::string objective;
+  double collision_margin_deg = -1.0;  // < 0: the scene's
   std::string out_path;
   Format format = Format::kTable;
 };
@@ -59,8 +60,9 @@ int RunOptimize(const OptimizeOptions& opt) {
     else throw InputError("--objective: expected max, p95 or mean, found \"" + opt.objective + "\"");
   }
   if (opt.beacons != 0) po.beacons = opt.beacons;
+  if (opt.collision_margin_deg >= 0.0) po.collision_margin_rad = DegToRad(opt.collision_margin_deg);
   std::string why;
-  if (!po.Validate(&why)) throw InputError("--beacons/--objective: " + why);
+  if (!po.Validate(&why)) throw InputError("--beacons/--objective/--collision-margin-deg: " + why);
   const PlacementResult r = OptimizePlacement(scene, po);
   if (r.status == PlacementStatus::kInvalidRegion || r.status == PlacementStatus::kInvalidOptions)
     throw InputError(opt.scene_path + ": placement: " + r.message);
@@ -72,6 +74,7 @@ int RunOptimize(const OptimizeOptions& opt) {
     SceneDef best = WithBeacons(scene, r.best_m);
     best.placement.objective = po.objective;
     best.placement.beacons = static_cast<int>(r.best_m.size());
+    best.placement.collision_margin_rad = po.collision_margin_rad;
     best.description = fmt::format("{} beacons placed by beams optimize ({} objective {} mm; {} had {} mm)",
                                    r.best_m.size(), ToString(po.objective), Num(r.best.objective_mm, 4), scene.name,
                                    Num(r.original.objective_mm, 4));
@@ -115,6 +118,10 @@ void RegisterOptimize(CLI::App& app) {
                cmd->add_option("--beacons", opt->beacons, "number of beacons to place (default: the scene's)")
                    ->check(CLI::Range(3, 16));
                cmd->add_option("--objective", opt->objective, "max, p95 or mean of the precision map (default: p95)");
+               cmd->add_option("--collision-margin-deg", opt->collision_margin_deg,
+                               "keep every beacon pair's bearing gap this far above the collision limit, anywhere on "
+                               "the table (default: the scene's placement.collision_margin_deg, 0)")
+                   ->check(CLI::Range(0.0, 10.0));
                cmd->add_option("-o,--output", opt->out_path, "write the optimised scene (JSON)");
                AddFormatOption(cmd, &opt->format, false);
                return [opt] { return RunOptimize(*opt); };
