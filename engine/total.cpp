@@ -34,13 +34,14 @@ inline void SinCos2(const Eigen::Array2d& x, Eigen::Array2d* s, Eigen::Array2d* 
       z4 * ((1.0 / 40320 - z * (1.0 / 3628800)) + z2 * (1.0 / 479001600 - z * (1.0 / 87178291200)) +
             z4 * (1.0 / 20922789888000));
   const Eigen::Array2d sr = r * ps;
+  // the quadrant without branches (random bearings would mispredict a switch): odd
+  // quadrants swap sine and cosine, quadrants 2-3 negate the sine, 1-2 the cosine.
   for (int k = 0; k < 2; ++k) {
-    switch (static_cast<int64_t>(n[k]) & 3) {
-      case 0: (*s)[k] = sr[k]; (*c)[k] = pc[k]; break;
-      case 1: (*s)[k] = pc[k]; (*c)[k] = -sr[k]; break;
-      case 2: (*s)[k] = -sr[k]; (*c)[k] = -pc[k]; break;
-      default: (*s)[k] = -pc[k]; (*c)[k] = sr[k]; break;
-    }
+    const int64_t q = static_cast<int64_t>(n[k]);
+    const bool swap = (q & 1) != 0;
+    const double sv = swap ? pc[k] : sr[k], cv = swap ? sr[k] : pc[k];
+    (*s)[k] = (q & 2) ? -sv : sv;
+    (*c)[k] = ((q + 1) & 2) ? -cv : cv;
   }
 }
 

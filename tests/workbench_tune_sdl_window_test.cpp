@@ -184,7 +184,6 @@ TEST(TuneWindow, DragSaveAndScreenshotUnderXvfb) {
   if (!cmp.same) {
     render::WritePng(dir + "/screenshot.png", shot, &why);
     render::WritePng(dir + "/diff.png", render::DiffImage(expected, shot, options), &why);
-    ADD_FAILURE() << "screenshot and diff left in " << dir;
   }
 
   // q closes the window; nothing unsaved, so no recovery copy.
@@ -195,7 +194,9 @@ TEST(TuneWindow, DragSaveAndScreenshotUnderXvfb) {
   }
   EXPECT_EQ(closed, 0) << ReadText(dir + "/window.log");
   EXPECT_FALSE(std::filesystem::exists(window_dir + "/tune.recovery.json"));
-  if (cmp.same) std::filesystem::remove_all(dir);
+  // on any failure the folder stays, with the window's log, for a look.
+  if (!HasFailure()) std::filesystem::remove_all(dir);
+  else ADD_FAILURE() << "logs, screenshot and scenes left in " << dir;
 }
 
 }  // namespace
