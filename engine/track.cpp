@@ -497,6 +497,13 @@ TrackSummary Merge(const std::vector<TrackSummary>& robots, const std::vector<Su
   return all;
 }
 
+// the message of a run over one of the limits: a printf format of three numbers.
+std::string LimitMessage(const char* format, double duration_s, double count, double limit) {
+  char text[256];
+  std::snprintf(text, sizeof text, format, duration_s, count, limit);
+  return text;
+}
+
 }  // namespace
 
 const char* ToString(TrackMethod method) {
@@ -549,22 +556,18 @@ TrackResult Track(const SceneDef& scene, const TrackOptions& options) {
     if (options.robot < 0 || static_cast<int>(r) == options.robot)
       readings += std::ceil(duration * scene.robots[r].odometry.rate_hz);
   if (readings > kMaxOdometryReadings) {
-    char text[256];
-    std::snprintf(text, sizeof text,
-                  "tracking.duration_s (or --duration): %g s of odometry at the robots' rate_hz is %.3g readings; at "
-                  "most %.0e (a shorter run, fewer robots or a lower odometry.rate_hz)",
-                  duration, readings, kMaxOdometryReadings);
-    result.message = text;
+    result.message = LimitMessage(
+        "tracking.duration_s (or --duration): %g s of odometry at the robots' rate_hz is %.3g readings; at most %.0e "
+        "(a shorter run, fewer robots or a lower odometry.rate_hz)",
+        duration, readings, kMaxOdometryReadings);
     return result;
   }
   const double kept = tracked * std::floor(duration / turn_s);
   if (options.keep_turns && kept > kMaxKeptTrackTurns) {
-    char text[256];
-    std::snprintf(text, sizeof text,
-                  "tracking.duration_s (or --duration): %g s is %.3g robot-turns to keep; at most %.0e with per-turn "
-                  "output (--summary keeps none)",
-                  duration, kept, kMaxKeptTrackTurns);
-    result.message = text;
+    result.message = LimitMessage(
+        "tracking.duration_s (or --duration): %g s is %.3g robot-turns to keep; at most %.0e with per-turn output "
+        "(--summary keeps none)",
+        duration, kept, kMaxKeptTrackTurns);
     return result;
   }
   result.turns_per_robot = std::max(1, static_cast<int>(std::floor(duration / turn_s)));
