@@ -3,6 +3,7 @@
 // report also gives the cost of one edge.
 #include <benchmark/benchmark.h>
 
+#include "engine/onboard_defs.h"
 #include "engine/simulate.h"
 
 namespace beams {

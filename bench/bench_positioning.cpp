@@ -11,8 +11,8 @@
 #include "engine/pose.h"
 #include "engine/precision_map.h"
 #include "engine/statistics.h"
-#include "engine/total.h"
-#include "engine/units.h"
+#include "engine/onboard/total.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 namespace {

@@ -5,7 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include "engine/study.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 namespace {

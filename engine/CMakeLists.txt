@@ -1,12 +1,13 @@
-# libbeams_engine: the sensor model, the decoder, positioning and statistics. Eigen only.
+# libbeams_engine: scene loading, the sensor model, simulation, studies, precision maps,
+# placement and tracking, on top of the onboard library (onboard/). Eigen and JSON only.
+add_subdirectory(onboard)
+
 add_library(beams_engine STATIC
-  capture.cpp
-  code.cpp
   code_design.cpp
-  decoder.cpp
-  ekf.cpp
+  enum_names.cpp
   json_reader.cpp
   odometry.cpp
+  onboard_defs.cpp
   optics.cpp
   placement.cpp
   pose.cpp
@@ -16,12 +17,11 @@ add_library(beams_engine STATIC
   statistics.cpp
   study.cpp
   sweep.cpp
-  total.cpp
   track.cpp
   trajectory.cpp
 )
 add_library(beams::engine ALIAS beams_engine)
 target_include_directories(beams_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(beams_engine
-  PUBLIC Eigen3::Eigen
+  PUBLIC beams::onboard Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json beams_warnings)

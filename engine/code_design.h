@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/code.h"
+#include "engine/onboard/code.h"
 
 namespace beams {
 

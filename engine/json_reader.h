@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/enum_names.h"
+
 namespace beams {
 
 struct JsonError {
@@ -15,9 +17,6 @@ struct JsonError {
   std::string expected;  // e.g. "a number > 0"
   std::string found;     // e.g. "-5"
 };
-
-// closest of `candidates` to `word` within a small edit distance, or "".
-std::string DidYouMean(const std::string& word, const std::vector<std::string>& candidates);
 
 class JsonReader {
  public:
@@ -34,6 +33,14 @@ class JsonReader {
   int Integer(const char* key, int def, int min, int max);
   bool Bool(const char* key, bool def);
   std::string String(const char* key, const std::string& def);
+  // a string naming one value of `table` (engine/enum_names.h).
+  template <typename E, size_t N>
+  E Enum(const char* key, const NamedValue<E> (&table)[N], E def) {
+    const std::string word = String(key, NameOf(def, table));
+    std::string expected;
+    if (const std::optional<E> v = ValueOf(word, table, &expected)) return *v;
+    throw JsonError{Child(key), expected, "\"" + word + "\""};
+  }
   // a raw value (or nullptr when absent); marks the key as known.
   const nlohmann::json* Raw(const char* key);
   // a child object reader (an empty object when absent).

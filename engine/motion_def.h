@@ -9,6 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "engine/onboard/ekf.h"
+#include "engine/onboard/units.h"
+
 namespace beams {
 
 // one waypoint of a robot's path (engine/trajectory.h): the robot drives in a straight line
@@ -35,23 +38,20 @@ struct SegmentDef {
 struct TrajectoryDef {
   std::vector<WaypointDef> waypoints;
   std::vector<SegmentDef> segments;
-  double turn_rate_rad_per_s = 3.14159265358979323846;  // turning in place between legs
+  double turn_rate_rad_per_s = kPi;  // turning in place between legs
   bool empty() const { return waypoints.empty() && segments.empty(); }
 };
 
 // the robot's wheel odometry (engine/odometry.h): increments sampled at rate_hz from the
 // true motion, with random walks (variance proportional to the distance travelled and the
 // angle turned), systematic scale errors, and slips (unmeasured jumps) at random instants.
-struct OdometryDef {
+struct OdometryDef : OdometryNoise {  // the random walks (engine/onboard/ekf.h)
   double rate_hz = 100.0;
-  double distance_sigma_m_per_sqrt_m = 0.003;  // 3 mm after 1 m
-  double yaw_sigma_rad_per_sqrt_rad = 0.01;    // 0.57 deg per sqrt(rad) turned
-  double yaw_sigma_rad_per_sqrt_m = 0.003;     // 0.17 deg per sqrt(m) driven
   double scale_error = 0.0;                    // distances read (1 + scale_error) long
   double yaw_scale_error = 0.0;                // rotations read (1 + yaw_scale_error) large
   double slip_rate_hz = 0.0;                   // slips per second while the robot moves
   double slip_distance_sigma_m = 0.01;         // per slip, along the heading
-  double slip_yaw_sigma_rad = 2.0 * 3.14159265358979323846 / 180.0;
+  double slip_yaw_sigma_rad = DegToRad(2.0);
 };
 
 // a shiny segment (e.g. a border, section III): a beacon on its front side (the robot's
@@ -74,17 +74,14 @@ struct IrSourceDef {
   double burst_max_s = 200e-6;
 };
 
-// how `beams track` runs a scene (engine/track.h, engine/ekf.h).
+// how `beams track` runs a scene (engine/track.h) and its filter (engine/onboard/ekf.h).
+// ekf.bearing_sigma_floor_rad is added in quadrature to every bearing's model sigma by all
+// three methods: what the variance model lacks, chiefly the AGC bias that varies with the
+// window (VII-F, 0.23 deg).
 struct TrackingDef {
-  double duration_s = 0.0;                                   // 0: the longest trajectory
-  double rotating_rad_per_s = 30.0 * 3.14159265358979323846 / 180.0;  // "while it rotates"
-  double ekf_gate_sigma = 4.0;                               // innovation gate, in sigmas
-  // added in quadrature to every bearing's model sigma by all three methods: what the
-  // variance model lacks, chiefly the AGC bias that varies with the window (VII-F, 0.23 deg).
-  double bearing_sigma_floor_rad = 0.1 * 3.14159265358979323846 / 180.0;
-  double ekf_initial_sigma_m = 0.01;                         // known start pose
-  double ekf_initial_heading_sigma_rad = 1.0 * 3.14159265358979323846 / 180.0;
-  int ekf_reset_after = 8;  // consecutive gated bearings before the filter re-localises
+  double duration_s = 0.0;                          // 0: the longest trajectory
+  double rotating_rad_per_s = DegToRad(30.0);       // "while it rotates"
+  EkfOptions ekf;
 };
 
 }  // namespace beams

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "engine/rng.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 
@@ -13,28 +13,6 @@ namespace {
 constexpr uint64_t kStreamOdometry = 0x0d0e7;
 
 }  // namespace
-
-Pose2 Compose(const Pose2& pose, const Eigen::Vector3d& inc) {
-  const double c = std::cos(pose.heading_rad), s = std::sin(pose.heading_rad);
-  Pose2 out;
-  out.pos_m = pose.pos_m + Eigen::Vector2d(c * inc.x() - s * inc.y(), s * inc.x() + c * inc.y());
-  out.heading_rad = pose.heading_rad + inc.z();
-  return out;
-}
-
-Eigen::Matrix3d IncrementCovariance(const OdometryDef& def, const Eigen::Vector3d& inc) {
-  const double ds = std::hypot(inc.x(), inc.y()), dtheta = std::abs(inc.z());
-  const double kd = def.distance_sigma_m_per_sqrt_m;
-  const double kr = def.yaw_sigma_rad_per_sqrt_rad, km = def.yaw_sigma_rad_per_sqrt_m;
-  Eigen::Matrix3d q = Eigen::Matrix3d::Zero();
-  // the random walk along the direction of travel (body frame), and on the angle.
-  if (ds > 0.0) {
-    const Eigen::Vector2d u(inc.x() / ds, inc.y() / ds);
-    q.topLeftCorner<2, 2>() = kd * kd * ds * u * u.transpose();
-  }
-  q(2, 2) = kr * kr * dtheta + km * km * ds;
-  return q;
-}
 
 Odometry::Odometry(const SceneDef& scene, int robot, const Trajectory& trajectory, double duration_s) {
   const OdometryDef& def = scene.robots[static_cast<size_t>(robot)].odometry;

@@ -46,11 +46,4 @@ class Odometry {
   int slips_ = 0;
 };
 
-// the covariance of a body-frame increment (dx, dy, dtheta) under an odometry model (the
-// random walks only; scale errors and slips are not in it): what a filter believes.
-Eigen::Matrix3d IncrementCovariance(const OdometryDef& def, const Eigen::Vector3d& increment);
-
-// compose a pose with a body-frame increment (dx, dy, dtheta).
-Pose2 Compose(const Pose2& pose, const Eigen::Vector3d& increment);
-
 }  // namespace beams

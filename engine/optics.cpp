@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 

@@ -4,17 +4,17 @@
 #include <chrono>
 #include <cmath>
 
-#include "engine/code.h"
+#include "engine/onboard/code.h"
 #include "engine/optics.h"
 #include "engine/pose.h"
 #include "engine/sweep.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 
 namespace {
 
-constexpr double kRegionTolerance_m = 1e-9;
+constexpr double kRegionTolerance_m = kPolygonTolerance_m;
 // score of an infeasible placement: above any objective, growing with the violations.
 constexpr double kInfeasible = 1e12;
 // a candidate list with at most this many combinations is searched exhaustively.
@@ -24,21 +24,6 @@ constexpr double kFinestStep_m = 0.001;
 // table border samples per metre for the collision check, final and while searching.
 constexpr double kBorderSamplesPerM = 1000.0;
 constexpr double kSearchBorderSamplesPerM = 100.0;
-
-double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
-
-// do segments [p, q] and [r, s] touch?
-bool SegmentsTouch(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& r,
-                   const Eigen::Vector2d& s) {
-  const double d1 = Cross(q - p, r - p), d2 = Cross(q - p, s - p);
-  const double d3 = Cross(s - r, p - r), d4 = Cross(s - r, q - r);
-  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return true;
-  auto on = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c, double d) {
-    return d == 0.0 && std::min(a.x(), b.x()) <= c.x() && c.x() <= std::max(a.x(), b.x()) &&
-           std::min(a.y(), b.y()) <= c.y() && c.y() <= std::max(a.y(), b.y());
-  };
-  return on(p, q, r, d1) || on(p, q, s, d2) || on(r, s, p, d3) || on(r, s, q, d4);
-}
 
 // Chebyshev distance from p to the table rectangle (0 inside).
 double TableDistance(const SceneDef& scene, const Eigen::Vector2d& p) {
@@ -323,24 +308,6 @@ int FreeCode(const SceneDef& scene) {
 
 }  // namespace
 
-const char* ToString(PlacementObjective objective) {
-  switch (objective) {
-    case PlacementObjective::kMax: return "max";
-    case PlacementObjective::kP95: return "p95";
-    case PlacementObjective::kMean: return "mean";
-  }
-  return "p95";
-}
-
-const char* ToString(PlacementRegion region) {
-  switch (region) {
-    case PlacementRegion::kBand: return "band";
-    case PlacementRegion::kPolygon: return "polygon";
-    case PlacementRegion::kCandidates: return "candidates";
-  }
-  return "band";
-}
-
 const char* ToString(PlacementStatus status) {
   switch (status) {
     case PlacementStatus::kOk: return "ok";
@@ -349,42 +316,6 @@ const char* ToString(PlacementStatus status) {
     case PlacementStatus::kNoFeasible: return "no_feasible";
   }
   return "invalid_options";
-}
-
-double PolygonArea(const std::vector<Eigen::Vector2d>& polygon) {
-  double a = 0.0;
-  for (size_t i = 0; i < polygon.size(); ++i) a += Cross(polygon[i], polygon[(i + 1) % polygon.size()]);
-  return 0.5 * a;
-}
-
-bool PolygonIsSimple(const std::vector<Eigen::Vector2d>& polygon) {
-  const size_t n = polygon.size();
-  if (n < 3) return false;
-  for (size_t i = 0; i < n; ++i) {
-    if ((polygon[i] - polygon[(i + 1) % n]).norm() == 0.0) return false;
-    for (size_t j = i + 1; j < n; ++j) {
-      // adjacent edges share a vertex and are allowed to touch there only.
-      if (j == i + 1 || (i == 0 && j == n - 1)) continue;
-      if (SegmentsTouch(polygon[i], polygon[(i + 1) % n], polygon[j], polygon[(j + 1) % n])) return false;
-    }
-  }
-  return true;
-}
-
-bool PointInPolygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p) {
-  const size_t n = polygon.size();
-  bool inside = false;
-  for (size_t i = 0, j = n - 1; i < n; j = i++) {
-    const Eigen::Vector2d& a = polygon[i];
-    const Eigen::Vector2d& b = polygon[j];
-    // on an edge counts as inside.
-    if (std::abs(Cross(b - a, p - a)) <= kRegionTolerance_m * (b - a).norm() &&
-        (p - a).dot(p - b) <= kRegionTolerance_m * kRegionTolerance_m)
-      return true;
-    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
-      inside = !inside;
-  }
-  return inside;
 }
 
 bool ValidateRegion(const PlacementDef& def, std::string* why) {
@@ -495,16 +426,9 @@ PlacementScore ScorePlacement(const SceneDef& scene, const std::vector<Eigen::Ve
     pose.pos_m = p;
     const std::vector<BeaconView> views = ViewBeacons(s, pose);
     int visible = 0;
-    for (size_t a = 0; a < views.size(); ++a) {
-      if (!views[a].in_range()) continue;
-      ++visible;
-      for (size_t b = a + 1; b < views.size(); ++b) {
-        if (!views[b].in_range()) continue;
-        const double gap = std::abs(WrapPi(views[a].bearing_rad - views[b].bearing_rad));
-        score.min_separation_margin_rad = std::min(
-            score.min_separation_margin_rad, gap - views[a].half_window_rad - views[b].half_window_rad - sep);
-      }
-    }
+    for (const BeaconView& v : views) visible += v.in_range() ? 1 : 0;
+    for (const ViewPair& pair : PairsInRange(views, sep))
+      score.min_separation_margin_rad = std::min(score.min_separation_margin_rad, pair.margin_rad);
     score.min_visible = std::min(score.min_visible, visible);
   }
   bool ray = false;

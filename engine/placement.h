@@ -19,15 +19,6 @@
 
 namespace beams {
 
-const char* ToString(PlacementObjective objective);
-const char* ToString(PlacementRegion region);
-
-// polygon helpers (table frame): signed area (CCW > 0), simple (no two non-adjacent edges
-// touch), point inside (boundary included).
-double PolygonArea(const std::vector<Eigen::Vector2d>& polygon);
-bool PolygonIsSimple(const std::vector<Eigen::Vector2d>& polygon);
-bool PointInPolygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p);
-
 // the region of a placement definition is usable: false with the reason otherwise.
 bool ValidateRegion(const PlacementDef& def, std::string* why);
 

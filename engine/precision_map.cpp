@@ -6,7 +6,7 @@
 #include "engine/grid.h"
 #include "engine/optics.h"
 #include "engine/pose.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 

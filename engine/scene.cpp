@@ -9,9 +9,8 @@
 
 #include "engine/grid.h"
 #include "engine/json_reader.h"
-#include "engine/placement.h"
+#include "engine/onboard/units.h"
 #include "engine/trajectory.h"
-#include "engine/units.h"
 
 namespace beams {
 
@@ -137,9 +136,7 @@ void ParseTrajectory(JsonReader r, const RobotDef& robot, TrajectoryDef* d) {
   }
   r.Finish();
   // a leg that turns while it drives must not turn faster than the solver allows.
-  RobotDef check = robot;
-  check.trajectory = *d;
-  const double rate = Trajectory(check).max_yaw_rate_rad_per_s();
+  const double rate = Trajectory(robot.pose, *d).max_yaw_rate_rad_per_s();
   if (rate > kMaxYawRate_rad_per_s * (1.0 + 1e-12))
     throw JsonError{r.Child("waypoints"), "legs turning at most " + std::to_string(max_rate_deg) + " deg/s",
                     "a leg turning at " + std::to_string(RadToDeg(rate)) + " deg/s"};
@@ -188,11 +185,12 @@ IrSourceDef ParseIrSource(JsonReader r, int index) {
 void ParseTracking(JsonReader r, TrackingDef* d) {
   d->duration_s = r.Number("duration_s", d->duration_s, 0.0, 1e6);
   d->rotating_rad_per_s = DegToRad(r.Number("rotating_deg_s", RadToDeg(d->rotating_rad_per_s), 0.0, 720.0));
-  d->ekf_gate_sigma = r.Number("ekf_gate_sigma", d->ekf_gate_sigma, 1.0, 1000.0);
-  d->bearing_sigma_floor_rad = DegToRad(r.Number("bearing_floor_deg", RadToDeg(d->bearing_sigma_floor_rad), 0.0, 10.0));
-  d->ekf_initial_sigma_m = 1e-3 * r.Number("ekf_initial_sigma_mm", 1e3 * d->ekf_initial_sigma_m, 1e-3, 1e5);
-  d->ekf_initial_heading_sigma_rad = DegToRad(r.Number("ekf_initial_heading_deg", RadToDeg(d->ekf_initial_heading_sigma_rad), 1e-4, 180.0));
-  d->ekf_reset_after = r.Integer("ekf_reset_after", d->ekf_reset_after, 1, 1000000);
+  EkfOptions& e = d->ekf;
+  e.gate_sigma = r.Number("ekf_gate_sigma", e.gate_sigma, 1.0, 1000.0);
+  e.bearing_sigma_floor_rad = DegToRad(r.Number("bearing_floor_deg", RadToDeg(e.bearing_sigma_floor_rad), 0.0, 10.0));
+  e.initial_sigma_m = 1e-3 * r.Number("ekf_initial_sigma_mm", 1e3 * e.initial_sigma_m, 1e-3, 1e5);
+  e.initial_heading_sigma_rad = DegToRad(r.Number("ekf_initial_heading_deg", RadToDeg(e.initial_heading_sigma_rad), 1e-4, 180.0));
+  e.reset_after = r.Integer("ekf_reset_after", e.reset_after, 1, 1000000);
   r.Finish();
 }
 
@@ -229,15 +227,7 @@ void ParseRender(JsonReader r, RenderDef* d) {
 
 void ParsePositioning(JsonReader r, PositioningDef* d) {
   d->bearing_sigma_rad = DegToRad(r.Number("bearing_sigma_deg", RadToDeg(d->bearing_sigma_rad), 0.0, 10.0));
-  const std::string model = r.String("bearing_variance", ToString(d->bearing_variance));
-  const std::vector<std::string> models = {ToString(BearingVarianceModel::kBound), ToString(BearingVarianceModel::kExact)};
-  if (model == models[0]) d->bearing_variance = BearingVarianceModel::kBound;
-  else if (model == models[1]) d->bearing_variance = BearingVarianceModel::kExact;
-  else {
-    const std::string hint = DidYouMean(model, models);
-    throw JsonError{r.Child("bearing_variance"), "\"bound\" or \"exact\"" + (hint.empty() ? "" : " (did you mean \"" + hint + "\"?)"),
-                    "\"" + model + "\""};
-  }
+  d->bearing_variance = r.Enum("bearing_variance", kBearingVarianceModelNames, d->bearing_variance);
   d->grid_m = 1e-3 * r.Number("grid_mm", 1e3 * d->grid_m, 0.1, 1000.0);
   d->threshold_m = 1e-3 * r.Number("threshold_mm", 1e3 * d->threshold_m, 1e-6, 1e6);
   d->singular_sigma_m = 1e-3 * r.Number("singular_mm", 1e3 * d->singular_sigma_m, 1e-3, 1e9);
@@ -261,16 +251,7 @@ std::vector<Eigen::Vector2d> ParsePoints(JsonReader& r, const char* key) {
 }
 
 void ParsePlacement(JsonReader r, PlacementDef* d) {
-  const std::string region = r.String("region", "band");
-  const std::vector<std::string> regions = {"band", "polygon", "candidates"};
-  if (region == "band") d->region = PlacementRegion::kBand;
-  else if (region == "polygon") d->region = PlacementRegion::kPolygon;
-  else if (region == "candidates") d->region = PlacementRegion::kCandidates;
-  else {
-    const std::string hint = DidYouMean(region, regions);
-    throw JsonError{r.Child("region"), "\"band\", \"polygon\" or \"candidates\"" + (hint.empty() ? "" : " (did you mean \"" + hint + "\"?)"),
-                    "\"" + region + "\""};
-  }
+  d->region = r.Enum("region", kPlacementRegionNames, d->region);
   d->band_inner_m = 1e-3 * r.Number("band_inner_mm", 1e3 * d->band_inner_m, 0.0, 1e5);
   d->band_outer_m = 1e-3 * r.Number("band_outer_mm", 1e3 * d->band_outer_m, 0.0, 1e5);
   if (!(d->band_outer_m > d->band_inner_m))
@@ -280,10 +261,10 @@ void ParsePlacement(JsonReader r, PlacementDef* d) {
   d->candidates_m = ParsePoints(r, "candidates");
   const bool polygon = d->region == PlacementRegion::kPolygon, candidates = d->region == PlacementRegion::kCandidates;
   if (!polygon && !d->polygon_m.empty())
-    throw JsonError{r.Child("polygon"), "no polygon unless region is \"polygon\"", "a polygon with region \"" + region + "\""};
+    throw JsonError{r.Child("polygon"), "no polygon unless region is \"polygon\"", "a polygon with region \"" + std::string(ToString(d->region)) + "\""};
   if (!candidates && !d->candidates_m.empty())
     throw JsonError{r.Child("candidates"), "no candidates unless region is \"candidates\"",
-                    "candidates with region \"" + region + "\""};
+                    "candidates with region \"" + std::string(ToString(d->region)) + "\""};
   if (polygon && d->polygon_m.size() < 3)
     throw JsonError{r.Child("polygon"), "a polygon of at least 3 points", std::to_string(d->polygon_m.size()) + " points"};
   if (polygon && !PolygonIsSimple(d->polygon_m))
@@ -295,11 +276,7 @@ void ParsePlacement(JsonReader r, PlacementDef* d) {
   d->beacons = r.Integer("beacons", d->beacons, 0, 16);
   if (d->beacons != 0 && d->beacons < 3)
     throw JsonError{r.Child("beacons"), "0 (the scene's count) or 3 to 16 beacons", std::to_string(d->beacons)};
-  const std::string objective = r.String("objective", ToString(d->objective));
-  if (objective == "max") d->objective = PlacementObjective::kMax;
-  else if (objective == "p95") d->objective = PlacementObjective::kP95;
-  else if (objective == "mean") d->objective = PlacementObjective::kMean;
-  else throw JsonError{r.Child("objective"), "\"max\", \"p95\" or \"mean\"", "\"" + objective + "\""};
+  d->objective = r.Enum("objective", kPlacementObjectiveNames, d->objective);
   d->search_grid_m = 1e-3 * r.Number("search_grid_mm", 1e3 * d->search_grid_m, 5.0, 1000.0);
   d->collision_margin_rad = DegToRad(r.Number("collision_margin_deg", RadToDeg(d->collision_margin_rad), 0.0, 10.0));
   r.Finish();
@@ -415,17 +392,17 @@ void MotionToJson(const SceneDef& s, nlohmann::ordered_json* j) {
   const TrackingDef& t = s.tracking;
   (*j)["tracking"] = {{"duration_s", t.duration_s},
                       {"rotating_deg_s", Clean(RadToDeg(t.rotating_rad_per_s))},
-                      {"ekf_gate_sigma", t.ekf_gate_sigma},
-                      {"bearing_floor_deg", Clean(RadToDeg(t.bearing_sigma_floor_rad))},
-                      {"ekf_initial_sigma_mm", Clean(1e3 * t.ekf_initial_sigma_m)},
-                      {"ekf_initial_heading_deg", Clean(RadToDeg(t.ekf_initial_heading_sigma_rad))},
-                      {"ekf_reset_after", t.ekf_reset_after}};
+                      {"ekf_gate_sigma", t.ekf.gate_sigma},
+                      {"bearing_floor_deg", Clean(RadToDeg(t.ekf.bearing_sigma_floor_rad))},
+                      {"ekf_initial_sigma_mm", Clean(1e3 * t.ekf.initial_sigma_m)},
+                      {"ekf_initial_heading_deg", Clean(RadToDeg(t.ekf.initial_heading_sigma_rad))},
+                      {"ekf_reset_after", t.ekf.reset_after}};
 }
 
 }  // namespace
 
-const char* ToString(BearingVarianceModel model) {
-  return model == BearingVarianceModel::kExact ? "exact" : "bound";
+std::string CodeLabel(const BeaconDef& beacon) {
+  return beacon.code_index > 0 ? "C" + std::to_string(beacon.code_index) : beacon.code.name;
 }
 
 SceneDef DefaultScene() {

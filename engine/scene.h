@@ -10,8 +10,10 @@
 #include <string_view>
 #include <vector>
 
-#include "engine/code.h"
+#include "engine/enum_names.h"
 #include "engine/motion_def.h"
+#include "engine/onboard/code.h"
+#include "engine/onboard/geometry.h"
 
 namespace beams {
 
@@ -29,6 +31,9 @@ struct BeaconDef {
   double drift_ppm = 0.0;                // beacon clock error: bit duration * (1 + ppm 1e-6)
 };
 
+// the beacon's code as people name it: "C3" for a family code, else the code's own name.
+std::string CodeLabel(const BeaconDef& beacon);
+
 // which receiver effects are on (each switchable, section VII-E).
 struct ReceiverDef {
   bool and_hypothesis = true;      // bursts shorter than min_burst_fraction * bit are not seen
@@ -38,6 +43,15 @@ struct ReceiverDef {
   bool natural_noise = true;       // jitter of the window edges (threshold crossings)
   bool edge_jitter = true;         // jitter of every edge inside a window
   bool agc = true;                 // AGC-dependent delays of the first and last edge
+
+  // every effect off: the receiver output is the AND of the emission and the window
+  // (section VI-A), the one the closed forms of section VI describe.
+  static ReceiverDef Ideal() {
+    ReceiverDef r;
+    r.and_hypothesis = r.merge_gaps = r.natural_noise = r.edge_jitter = r.agc = false;
+    return r;
+  }
+  bool ideal() const { return !and_hypothesis && !merge_gaps && !natural_noise && !edge_jitter && !agc; }
 };
 
 // natural noise: the threshold crossings at the window edges move; the rising one more
@@ -87,11 +101,6 @@ struct SensorDef {
   double tick_s() const { return 1.0 / timer_hz; }
 };
 
-struct Pose2 {
-  Eigen::Vector2d pos_m{0.0, 0.0};
-  double heading_rad = 0.0;  // counter-clockwise from the table's x axis
-};
-
 struct RobotDef {
   std::string name;
   Pose2 pose;
@@ -107,7 +116,9 @@ enum class BearingVarianceModel {
   kExact,  // the phase average at the beacon's window under the scene's receiver (AND
            // hypothesis), over the spread of the window by the natural noise
 };
-const char* ToString(BearingVarianceModel model);
+inline constexpr NamedValue<BearingVarianceModel> kBearingVarianceModelNames[] = {
+    {BearingVarianceModel::kBound, "bound"}, {BearingVarianceModel::kExact, "exact"}};
+inline const char* ToString(BearingVarianceModel model) { return NameOf(model, kBearingVarianceModelNames); }
 
 // how positions are predicted and estimated (the "positioning" section, engine/pose.h and
 // engine/precision_map.h).
@@ -123,6 +134,12 @@ struct PositioningDef {
 
 enum class PlacementRegion { kBand, kPolygon, kCandidates };
 enum class PlacementObjective { kMax, kP95, kMean };
+inline constexpr NamedValue<PlacementRegion> kPlacementRegionNames[] = {
+    {PlacementRegion::kBand, "band"}, {PlacementRegion::kPolygon, "polygon"}, {PlacementRegion::kCandidates, "candidates"}};
+inline constexpr NamedValue<PlacementObjective> kPlacementObjectiveNames[] = {
+    {PlacementObjective::kMax, "max"}, {PlacementObjective::kP95, "p95"}, {PlacementObjective::kMean, "mean"}};
+inline const char* ToString(PlacementRegion region) { return NameOf(region, kPlacementRegionNames); }
+inline const char* ToString(PlacementObjective objective) { return NameOf(objective, kPlacementObjectiveNames); }
 
 // where beacons may go and what to minimise (the "placement" section, engine/placement.h).
 struct PlacementDef {

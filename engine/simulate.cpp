@@ -2,7 +2,8 @@
 
 #include <algorithm>
 
-#include "engine/units.h"
+#include "engine/onboard/units.h"
+#include "engine/onboard_defs.h"
 
 namespace beams {
 

@@ -9,7 +9,7 @@
 #include <deque>
 #include <vector>
 
-#include "engine/decoder.h"
+#include "engine/onboard/decoder.h"
 #include "engine/scene.h"
 #include "engine/sweep.h"
 

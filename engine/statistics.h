@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/code.h"
+#include "engine/onboard/code.h"
 #include "engine/scene.h"
 
 namespace beams {

@@ -6,11 +6,12 @@
 #include <mutex>
 #include <thread>
 
-#include "engine/decoder.h"
+#include "engine/onboard/decoder.h"
+#include "engine/onboard_defs.h"
 #include "engine/optics.h"
 #include "engine/rng.h"
 #include "engine/sweep.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 
@@ -56,11 +57,7 @@ bool StudyOptions::Validate(std::string* why) const {
 
 SensorDef IdealSensor(const SensorDef& sensor) {
   SensorDef s = sensor;
-  s.receiver.natural_noise = false;
-  s.receiver.edge_jitter = false;
-  s.receiver.agc = false;
-  s.receiver.and_hypothesis = false;
-  s.receiver.merge_gaps = false;
+  s.receiver = ReceiverDef::Ideal();
   return s;
 }
 

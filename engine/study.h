@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/code.h"
+#include "engine/onboard/code.h"
 #include "engine/scene.h"
 #include "engine/statistics.h"
 

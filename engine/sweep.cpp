@@ -5,7 +5,7 @@
 
 #include "engine/optics.h"
 #include "engine/statistics.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 
@@ -25,8 +25,6 @@ Eigen::Vector2d Mirror(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const
   const Eigen::Vector2d foot = a + u * u.dot(p - a);
   return 2.0 * foot - p;
 }
-
-double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 // the segment p-q passes within `radius` of c.
 bool SegmentHitsDisc(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& c, double radius) {
@@ -92,6 +90,24 @@ std::vector<BeaconView> ViewBeacons(const SceneDef& scene, const Pose2& pose) {
   return views;
 }
 
+double SeparationAngle_rad(const SensorDef& sensor) {
+  return sensor.separation_bits * sensor.bit_s * sensor.omega_rad_per_s();
+}
+
+std::vector<ViewPair> PairsInRange(const std::vector<BeaconView>& views, double separation_rad) {
+  std::vector<ViewPair> pairs;
+  for (size_t a = 0; a < views.size(); ++a) {
+    if (!views[a].in_range()) continue;
+    for (size_t b = a + 1; b < views.size(); ++b) {
+      if (!views[b].in_range()) continue;
+      const double gap = std::abs(WrapPi(views[a].bearing_rad - views[b].bearing_rad));
+      pairs.push_back({static_cast<int>(a), static_cast<int>(b),
+                       WindowMargin_rad(gap, views[a].half_window_rad, views[b].half_window_rad, separation_rad)});
+    }
+  }
+  return pairs;
+}
+
 Sweep::Sweep(const SceneDef& scene, int robot) : scene_(scene), robot_(robot) {
   const double turn_s = scene.sensor.turn_s();
   Rng offset_rng(StreamSeed(scene.seed, kStreamRobotOffset, static_cast<uint64_t>(robot)));
@@ -118,7 +134,7 @@ Sweep::Sweep(const SceneDef& scene, int robot) : scene_(scene), robot_(robot) {
   for (size_t k = 0; k < scene.ir_sources.size(); ++k)
     emitters_.push_back(Emitter{scene.ir_sources[k].pos_m, scene.ir_sources[k].power_w, -1, WindowKind::kInterference,
                                 static_cast<int>(k)});
-  for (const RobotDef& r : scene.robots) trajectories_.emplace_back(r);
+  for (const RobotDef& r : scene.robots) trajectories_.emplace_back(r.pose, r.trajectory);
 }
 
 int64_t Sweep::ToTick(double t_s) const {

@@ -16,7 +16,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "engine/decoder.h"
+#include "engine/onboard/decoder.h"
 #include "engine/rng.h"
 #include "engine/scene.h"
 #include "engine/trajectory.h"
@@ -34,6 +34,29 @@ struct BeaconView {
 
 BeaconView ViewBeacon(const SceneDef& scene, int beacon, const Pose2& pose);
 std::vector<BeaconView> ViewBeacons(const SceneDef& scene, const Pose2& pose);
+
+// the decoder's separation timeout as a turret angle (separation_bits bit durations).
+double SeparationAngle_rad(const SensorDef& sensor);
+
+// how far two windows stay apart: the bearing gap minus both half windows minus the
+// separation timeout. Below 0 the decoder sees one compound window: the codes collide
+// (section IV-D, Figure 11).
+inline double WindowMargin_rad(double bearing_gap_rad, double half_a_rad, double half_b_rad, double separation_rad) {
+  return bearing_gap_rad - half_a_rad - half_b_rad - separation_rad;
+}
+inline bool WindowsMerge(double bearing_gap_rad, double half_a_rad, double half_b_rad, double separation_rad) {
+  return WindowMargin_rad(bearing_gap_rad, half_a_rad, half_b_rad, separation_rad) < 0.0;
+}
+
+// two beacons in range from one pose (a < b, indices into the views) and their margin.
+struct ViewPair {
+  int a = 0;
+  int b = 0;
+  double margin_rad = 0.0;
+  bool merge() const { return margin_rad < 0.0; }
+};
+// every pair of views in range, in (a, b) order.
+std::vector<ViewPair> PairsInRange(const std::vector<BeaconView>& views, double separation_rad);
 
 // what made a window.
 enum class WindowKind {

@@ -7,7 +7,7 @@
 #include "engine/odometry.h"
 #include "engine/simulate.h"
 #include "engine/trajectory.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 
@@ -35,7 +35,7 @@ double Variance(const SceneDef& scene, int beacon, double distance_m) {
   return std::isfinite(v) ? v : ObservationVariance_rad2(scene, beacon, 0.0);
 }
 double FlooredVariance(const SceneDef& scene, int beacon, double distance_m) {
-  const double floor = scene.tracking.bearing_sigma_floor_rad;
+  const double floor = scene.tracking.ekf.bearing_sigma_floor_rad;
   return Variance(scene, beacon, distance_m) + floor * floor;
 }
 
@@ -62,10 +62,10 @@ class RobotTracker {
       : scene_(scene),
         robot_(robot),
         turns_(turns),
-        trajectory_(scene.robots[static_cast<size_t>(robot)]),
+        trajectory_(scene.robots[static_cast<size_t>(robot)].pose, scene.robots[static_cast<size_t>(robot)].trajectory),
         run_(scene, robot),
         odometry_(scene, robot, trajectory_, duration_s + 3.0 * scene.sensor.turn_s()),
-        ekf_(scene.robots[static_cast<size_t>(robot)].odometry, EkfOptionsFrom(scene)),
+        ekf_(scene.robots[static_cast<size_t>(robot)].odometry, scene.tracking.ekf),
         options_(PoseOptionsFrom(scene)),
         consistency_(options_) {
     consistency_.reject_outliers = false;
@@ -539,7 +539,7 @@ TrackResult Track(const SceneDef& scene, const TrackOptions& options) {
                      std::to_string(options.robot);
     return result;
   }
-  const EkfOptions ekf = EkfOptionsFrom(scene);
+  const EkfOptions ekf = scene.tracking.ekf;
   if (!ekf.Validate(&why)) {
     result.message = "tracking: " + why;
     return result;
@@ -547,7 +547,7 @@ TrackResult Track(const SceneDef& scene, const TrackOptions& options) {
   // how long: the option, the scene's tracking section, else the longest trajectory.
   double duration = options.duration_s > 0.0 ? options.duration_s : scene.tracking.duration_s;
   if (!(duration > 0.0))
-    for (const RobotDef& r : scene.robots) duration = std::max(duration, Trajectory(r).duration_s());
+    for (const RobotDef& r : scene.robots) duration = std::max(duration, Trajectory(r.pose, r.trajectory).duration_s());
   const double turn_s = scene.sensor.turn_s();
   // the run's size, checked before anything is allocated.
   double readings = 0.0;

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/ekf.h"
+#include "engine/onboard/ekf.h"
 #include "engine/pose.h"
 #include "engine/scene.h"
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 
@@ -50,9 +50,8 @@ void Trajectory::Add(MotionPiece piece) {
   pieces_.push_back(piece);
 }
 
-Trajectory::Trajectory(const RobotDef& robot) : start_(robot.pose) {
-  const TrajectoryDef& def = robot.trajectory;
-  Pose2 at = robot.pose;
+Trajectory::Trajectory(const Pose2& start, const TrajectoryDef& def) : start_(start) {
+  Pose2 at = start;
   double t = 0.0;
   // each piece starts where the previous one ended.
   auto push = [&](MotionPiece p) {

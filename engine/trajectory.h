@@ -10,7 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/scene.h"
+#include "engine/motion_def.h"
+#include "engine/onboard/geometry.h"
 
 namespace beams {
 
@@ -39,8 +40,8 @@ class Trajectory {
  public:
   // standing at `pose` forever.
   explicit Trajectory(const Pose2& pose = Pose2{});
-  // a robot's motion from its start pose (its TrajectoryDef must be valid, see Validate).
-  explicit Trajectory(const RobotDef& robot);
+  // the motion from a start pose (`def` must be valid, see ValidateTrajectory).
+  Trajectory(const Pose2& start, const TrajectoryDef& def);
 
   MotionState At(double t_s) const;
   Pose2 PoseAt(double t_s) const { return At(t_s).pose; }

@@ -4,14 +4,32 @@ include(GoogleTest)
 
 add_subdirectory(fuzz)
 
+# the onboard library (engine/onboard/), one suite per source file. The header check is
+# compiled with nothing but engine/onboard/ and Eigen on its include path (as a robot's
+# own build would see the installed headers), so a header that reached for the scene, JSON
+# or the simulator would not compile.
+add_library(beams_onboard_headers_check OBJECT onboard_headers_test.cpp)
+target_include_directories(beams_onboard_headers_check PRIVATE ${PROJECT_SOURCE_DIR}/engine/onboard)
+target_link_libraries(beams_onboard_headers_check PRIVATE Eigen3::Eigen GTest::gtest beams_warnings)
+add_executable(beams_onboard_tests
+  onboard_capture_test.cpp
+  onboard_code_test.cpp
+  onboard_decoder_test.cpp
+  onboard_ekf_test.cpp
+  onboard_geometry_test.cpp
+  onboard_least_squares_test.cpp
+  onboard_total_test.cpp
+  $<TARGET_OBJECTS:beams_onboard_headers_check>
+)
+target_link_libraries(beams_onboard_tests PRIVATE beams::onboard GTest::gtest_main beams_warnings)
+gtest_discover_tests(beams_onboard_tests DISCOVERY_TIMEOUT 60)
+
 add_executable(beams_engine_tests
-  engine_capture_test.cpp
   engine_code_design_test.cpp
-  engine_code_test.cpp
-  engine_decoder_test.cpp
-  engine_ekf_test.cpp
+  engine_enum_names_test.cpp
   engine_grid_test.cpp
   engine_odometry_test.cpp
+  engine_onboard_defs_test.cpp
   engine_optics_test.cpp
   engine_placement_test.cpp
   engine_pose_test.cpp
@@ -22,7 +40,6 @@ add_executable(beams_engine_tests
   engine_statistics_test.cpp
   engine_study_test.cpp
   engine_sweep_test.cpp
-  engine_total_test.cpp
   engine_track_test.cpp
   engine_trajectory_test.cpp
 )

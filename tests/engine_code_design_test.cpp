@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/decoder.h"
+#include "engine/onboard/decoder.h"
 #include "engine/statistics.h"
 
 namespace beams {

@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "engine/statistics.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 namespace {
@@ -34,7 +34,7 @@ TrajectoryDef Arc() {
 
 TEST(Odometry, NoiseFreeReadingsIntegrateToTheTruth) {
   const SceneDef s = QuietScene(Arc(), Pose2{{1.0, 0.5}, 0.3});
-  const Trajectory truth(s.robots[0]);
+  const Trajectory truth(s.robots[0].pose, s.robots[0].trajectory);
   const Odometry odo(s, 0, truth, truth.duration_s());
   ASSERT_NEAR(static_cast<double>(odo.samples().size()), 450.0, 1.0);
   for (double t : {0.0, 0.5, 1.0, 2.0, 3.3, 4.5}) {
@@ -50,7 +50,7 @@ TEST(Odometry, BetweenIsTheBodyFrameMotion) {
   TrajectoryDef t;
   t.segments = {SegmentDef{2.0, 0.5, 0.0}};
   const SceneDef s = QuietScene(t, Pose2{{0.0, 0.0}, kPi / 2});
-  const Trajectory truth(s.robots[0]);
+  const Trajectory truth(s.robots[0].pose, s.robots[0].trajectory);
   const Odometry odo(s, 0, truth, 2.0);
   const Eigen::Vector3d d = odo.Between(0.5, 1.5);
   EXPECT_NEAR(d.x(), 0.5, kTolerance);
@@ -68,7 +68,7 @@ TEST(Odometry, ScaleErrorsComeOutExactly) {
   SceneDef s = QuietScene(t);
   s.robots[0].odometry.scale_error = 0.01;
   s.robots[0].odometry.yaw_scale_error = -0.02;
-  const Trajectory truth(s.robots[0]);
+  const Trajectory truth(s.robots[0].pose, s.robots[0].trajectory);
   const Odometry odo(s, 0, truth, 3.0);
   EXPECT_NEAR(odo.PoseAt(2.0).pos_m.x(), 1.01, kTolerance);
   EXPECT_NEAR(odo.PoseAt(3.0).heading_rad, 0.98 * kPi, kTolerance);
@@ -82,7 +82,7 @@ TEST(Odometry, DistanceRandomWalkHasItsModelVariance) {
   SceneDef s = QuietScene(t);
   const double k = 0.005;
   s.robots[0].odometry.distance_sigma_m_per_sqrt_m = k;
-  const Trajectory truth(s.robots[0]);
+  const Trajectory truth(s.robots[0].pose, s.robots[0].trajectory);
   RunningStats stats;
   const int n = 2000;
   for (int seed = 0; seed < n; ++seed) {
@@ -101,7 +101,7 @@ TEST(Odometry, SlipsArriveAtTheirRateWhileMoving) {
   t.segments = {SegmentDef{100.0, 0.2, 0.1}, SegmentDef{50.0, 0.0, 0.0}};
   SceneDef s = QuietScene(t);
   s.robots[0].odometry.slip_rate_hz = 1.0;
-  const Trajectory truth(s.robots[0]);
+  const Trajectory truth(s.robots[0].pose, s.robots[0].trajectory);
   const Odometry odo(s, 0, truth, 150.0);
   EXPECT_NEAR(odo.slips(), 100, 4 * 9.95);
   for (const OdometrySample& o : odo.samples())
@@ -114,37 +114,13 @@ TEST(Odometry, SameSeedSameReadings) {
   SceneDef s = QuietScene(Arc());
   s.robots[0].odometry = OdometryDef{};
   s.robots[0].odometry.slip_rate_hz = 0.5;
-  const Trajectory truth(s.robots[0]);
+  const Trajectory truth(s.robots[0].pose, s.robots[0].trajectory);
   const Odometry a(s, 0, truth, 4.5), b(s, 0, truth, 4.5);
   ASSERT_EQ(a.samples().size(), b.samples().size());
   for (size_t i = 0; i < a.samples().size(); ++i) EXPECT_EQ(a.samples()[i].dx_m, b.samples()[i].dx_m);
   s.seed = 99;
   const Odometry c(s, 0, truth, 4.5);
   EXPECT_NE(a.PoseAt(4.5).pos_m.x(), c.PoseAt(4.5).pos_m.x());
-}
-
-TEST(Odometry, IncrementCovarianceIsTheClosedForm) {
-  OdometryDef d;
-  d.distance_sigma_m_per_sqrt_m = 0.01;
-  d.yaw_sigma_rad_per_sqrt_rad = 0.02;
-  d.yaw_sigma_rad_per_sqrt_m = 0.005;
-  // a 3-4-5 increment (ds = 0.05 m along (0.8, 0.6)) with a 0.1 rad turn.
-  const Eigen::Matrix3d q = IncrementCovariance(d, Eigen::Vector3d(0.04, 0.03, -0.1));
-  const double var_s = 0.01 * 0.01 * 0.05;
-  EXPECT_NEAR(q(0, 0), var_s * 0.64, 1e-15);
-  EXPECT_NEAR(q(0, 1), var_s * 0.48, 1e-15);
-  EXPECT_NEAR(q(1, 1), var_s * 0.36, 1e-15);
-  EXPECT_NEAR(q(2, 2), 0.02 * 0.02 * 0.1 + 0.005 * 0.005 * 0.05, 1e-15);
-  EXPECT_EQ(q(0, 2), 0.0);
-  // no motion: no uncertainty.
-  EXPECT_EQ(IncrementCovariance(d, Eigen::Vector3d::Zero()).norm(), 0.0);
-}
-
-TEST(Odometry, ComposeMovesInTheBodyFrame) {
-  const Pose2 p = Compose(Pose2{{1.0, 1.0}, kPi / 2}, Eigen::Vector3d(2.0, 1.0, 0.25));
-  EXPECT_NEAR(p.pos_m.x(), 0.0, 1e-15);
-  EXPECT_NEAR(p.pos_m.y(), 3.0, 1e-15);
-  EXPECT_NEAR(p.heading_rad, kPi / 2 + 0.25, 1e-15);
 }
 
 }  // namespace

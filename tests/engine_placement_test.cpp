@@ -8,24 +8,10 @@
 
 #include <cmath>
 
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 namespace {
-
-constexpr double kTolerance = 1e-12;
-
-TEST(Placement, PolygonHelpers) {
-  const std::vector<Eigen::Vector2d> square = {{0, 0}, {2, 0}, {2, 2}, {0, 2}};
-  EXPECT_NEAR(PolygonArea(square), 4.0, kTolerance);
-  EXPECT_TRUE(PolygonIsSimple(square));
-  EXPECT_TRUE(PointInPolygon(square, {1, 1}));
-  EXPECT_TRUE(PointInPolygon(square, {2, 1}));  // boundary
-  EXPECT_FALSE(PointInPolygon(square, {3, 1}));
-  const std::vector<Eigen::Vector2d> bowtie = {{0, 0}, {2, 2}, {2, 0}, {0, 2}};
-  EXPECT_FALSE(PolygonIsSimple(bowtie));
-  EXPECT_NEAR(PolygonArea(bowtie), 0.0, kTolerance);
-}
 
 TEST(Placement, ValidateRegion) {
   PlacementDef d;

@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "engine/pose.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 namespace {

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 namespace {
@@ -116,6 +116,24 @@ TEST(Scene, BearingVarianceModelIsReadStrictlyAndRoundTrips) {
             std::string::npos) << m;
   EXPECT_NE(Refusal(R"({"beacons": [{"x_m": 0, "y_m": 0}], "positioning": {"bearing_variance": 1}})")
                 .find("positioning.bearing_variance"),
+            std::string::npos);
+}
+
+TEST(Scene, TrackingSectionFeedsTheFilterInSi) {
+  const SceneLoadResult r = ParseScene(R"({"beacons": [{"x_m": 0, "y_m": 0}], "tracking": {
+      "ekf_gate_sigma": 7, "bearing_floor_deg": 0.25, "ekf_initial_sigma_mm": 20,
+      "ekf_initial_heading_deg": 2, "ekf_reset_after": 3}})", "tracking.json");
+  ASSERT_TRUE(r.ok) << r.message;
+  const EkfOptions& e = r.scene.tracking.ekf;
+  EXPECT_EQ(e.gate_sigma, 7.0);
+  EXPECT_NEAR(e.bearing_sigma_floor_rad, DegToRad(0.25), kTolerance);
+  EXPECT_NEAR(e.initial_sigma_m, 0.020, kTolerance);
+  EXPECT_NEAR(e.initial_heading_sigma_rad, DegToRad(2.0), kTolerance);
+  EXPECT_EQ(e.reset_after, 3);
+  // what the scene does not set keeps the filter's own defaults.
+  EXPECT_EQ(e.process_sigma_m_per_sqrt_s, EkfOptions{}.process_sigma_m_per_sqrt_s);
+  EXPECT_NE(Refusal(R"({"beacons": [{"x_m": 0, "y_m": 0}], "tracking": {"ekf_reset_after": 0}})")
+                .find("tracking.ekf_reset_after"),
             std::string::npos);
 }
 

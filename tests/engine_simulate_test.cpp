@@ -2,13 +2,14 @@
 // With jitter, AGC and the AND hypothesis off, every beacon is identified and
 // |Phi_b - true| <= phi0 / 2 + 1 tick (section VI-A worst case), and the estimator is
 // unbiased (eq. 16). Beacons within 1 deg of each other are rejected, never mis-identified.
+#include "engine/onboard_defs.h"
 #include "engine/simulate.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 namespace {

@@ -9,7 +9,7 @@
 #include <cmath>
 
 #include "engine/optics.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 namespace {

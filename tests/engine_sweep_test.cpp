@@ -1,5 +1,6 @@
 // sweep.h: tick/angle maths (IV-B), bearings from geometry, the edge stream's shape, the
 // AND hypothesis (VII-E) and the OR of beacons on one channel (IV-D).
+#include "engine/onboard_defs.h"
 #include "engine/sweep.h"
 
 #include <gtest/gtest.h>
@@ -7,7 +8,7 @@
 #include <cmath>
 
 #include "engine/optics.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 namespace {
@@ -16,8 +17,7 @@ constexpr double kTolerance = 1e-12;
 
 SceneDef IdealScene() {
   SceneDef s = DefaultScene();
-  ReceiverDef& r = s.sensor.receiver;
-  r.and_hypothesis = r.merge_gaps = r.natural_noise = r.edge_jitter = r.agc = false;
+  s.sensor.receiver = ReceiverDef::Ideal();
   return s;
 }
 

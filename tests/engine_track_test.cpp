@@ -11,7 +11,7 @@
 
 #include <cmath>
 
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 namespace {

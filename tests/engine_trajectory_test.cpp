@@ -1,13 +1,14 @@
 // trajectory.h: closed-form poses of arcs, straight legs and turns in place, checked against
 // hand-computed geometry (a half circle of radius v / w, a 3-4-5 leg), the shorter way round
 // for headings, standing still after the end, and the scene's "trajectory" section.
+#include "engine/scene.h"
 #include "engine/trajectory.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 namespace {
@@ -39,7 +40,7 @@ TEST(Trajectory, ArcIsAHalfCircleOfRadiusSpeedOverYawRate) {
   // 0.5 m centred on (0, 0.5); a quarter of the way round at t = pi/2.
   RobotDef r = RobotAt(0.0, 0.0, 0.0);
   r.trajectory.segments.push_back(SegmentDef{kPi, 0.5, 1.0});
-  const Trajectory t(r);
+  const Trajectory t(r.pose, r.trajectory);
   EXPECT_NEAR(t.duration_s(), kPi, kTolerance);
   const MotionState q = t.At(kPi / 2);
   EXPECT_NEAR(q.pose.pos_m.x(), 0.5, kTolerance);
@@ -63,7 +64,7 @@ TEST(Trajectory, SegmentsChainAndAStraightOneHasNoYaw) {
   // 2 s straight at 0.3 m/s, then a turn in place of +90 deg in 1 s, then 1 s at 0.2 m/s.
   RobotDef r = RobotAt(1.0, 1.0, 0.0);
   r.trajectory.segments = {SegmentDef{2.0, 0.3, 0.0}, SegmentDef{1.0, 0.0, kPi / 2}, SegmentDef{1.0, 0.2, 0.0}};
-  const Trajectory t(r);
+  const Trajectory t(r.pose, r.trajectory);
   EXPECT_NEAR(t.PoseAt(2.0).pos_m.x(), 1.6, kTolerance);
   EXPECT_NEAR(t.PoseAt(2.5).heading_rad, kPi / 4, kTolerance);
   EXPECT_NEAR(t.PoseAt(2.5).pos_m.x(), 1.6, kTolerance);
@@ -85,7 +86,7 @@ TEST(Trajectory, WaypointWithoutHeadingTurnsInPlaceThenDrives) {
   w.pos_m = {0.0, 3.0};
   w.speed_mps = 1.0;
   r.trajectory.waypoints.push_back(w);
-  const Trajectory t(r);
+  const Trajectory t(r.pose, r.trajectory);
   EXPECT_NEAR(t.duration_s(), 4.0, kTolerance);
   const MotionState turning = t.At(0.5);
   EXPECT_NEAR(turning.pose.heading_rad, kPi / 4, kTolerance);
@@ -109,7 +110,7 @@ TEST(Trajectory, WaypointWithHeadingTurnsWhileDrivingAThreeFourFiveLeg) {
   w.heading_rad = kPi / 2;
   w.wait_s = 2.0;
   r.trajectory.waypoints.push_back(w);
-  const Trajectory t(r);
+  const Trajectory t(r.pose, r.trajectory);
   EXPECT_NEAR(t.duration_s(), 7.0, kTolerance);
   const MotionState m = t.At(2.5);
   EXPECT_NEAR(m.pose.pos_m.x(), 2.0, kTolerance);
@@ -131,7 +132,7 @@ TEST(Trajectory, HeadingsGoTheShorterWayAndStayContinuous) {
   w.has_heading = true;
   w.heading_rad = DegToRad(10.0);
   r.trajectory.waypoints.push_back(w);
-  const Trajectory t(r);
+  const Trajectory t(r.pose, r.trajectory);
   EXPECT_NEAR(t.duration_s(), 1.0, 1e-9);
   EXPECT_NEAR(t.PoseAt(1.0).heading_rad, DegToRad(370.0), 1e-12);
   EXPECT_NEAR(t.PoseAt(0.5).heading_rad, DegToRad(360.0), 1e-12);
@@ -171,7 +172,7 @@ TEST(TrajectoryScene, ParsesWaypointsAndSegments) {
   ASSERT_EQ(b.segments.size(), 1u);
   EXPECT_NEAR(b.segments[0].yaw_rate_rad_per_s, -kPi / 4, kTolerance);
   // the same trajectory as the hand-built one: 1 s turning, 3 s driving, 1 s waiting.
-  EXPECT_NEAR(Trajectory(r.scene.robots[0]).PoseAt(5.0).pos_m.y(), 3.0, kTolerance);
+  EXPECT_NEAR(Trajectory(r.scene.robots[0].pose, r.scene.robots[0].trajectory).PoseAt(5.0).pos_m.y(), 3.0, kTolerance);
   // it survives the round trip through SceneToJson.
   const SceneLoadResult again = ParseScene(SceneToJson(r.scene), "again.json");
   ASSERT_TRUE(again.ok) << again.message;

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 #include "tests/cli_runner.h"
 
 namespace beams::tune {

@@ -6,7 +6,7 @@
 
 #include <filesystem>
 
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 #include "tests/cli_runner.h"
 
 namespace beams::tune {

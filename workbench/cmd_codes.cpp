@@ -11,7 +11,7 @@
 #include "engine/code_design.h"
 #include "engine/optics.h"
 #include "engine/statistics.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
 

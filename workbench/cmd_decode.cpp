@@ -5,9 +5,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "engine/capture.h"
-#include "engine/decoder.h"
-#include "engine/units.h"
+#include "engine/onboard/capture.h"
+#include "engine/onboard/decoder.h"
+#include "engine/onboard/units.h"
+#include "engine/onboard_defs.h"
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
 

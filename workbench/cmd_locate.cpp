@@ -10,7 +10,7 @@
 
 #include "engine/pose.h"
 #include "engine/simulate.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
 

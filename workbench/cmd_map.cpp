@@ -7,7 +7,7 @@
 
 #include "engine/grid.h"
 #include "engine/precision_map.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
 

@@ -7,7 +7,7 @@
 #include <cstdio>
 
 #include "engine/placement.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
 
@@ -54,10 +54,10 @@ int RunOptimize(const OptimizeOptions& opt) {
   SceneDef scene = LoadSceneOrThrow(opt.scene_path);
   PlacementOptions po = PlacementOptionsFrom(scene);
   if (!opt.objective.empty()) {
-    if (opt.objective == "max") po.objective = PlacementObjective::kMax;
-    else if (opt.objective == "p95") po.objective = PlacementObjective::kP95;
-    else if (opt.objective == "mean") po.objective = PlacementObjective::kMean;
-    else throw InputError("--objective: expected max, p95 or mean, found \"" + opt.objective + "\"");
+    std::string expected;
+    const std::optional<PlacementObjective> objective = ValueOf(opt.objective, kPlacementObjectiveNames, &expected);
+    if (!objective) throw InputError("--objective: expected " + expected + ", found \"" + opt.objective + "\"");
+    po.objective = *objective;
   }
   if (opt.beacons != 0) po.beacons = opt.beacons;
   if (opt.collision_margin_deg >= 0.0) po.collision_margin_rad = DegToRad(opt.collision_margin_deg);

@@ -6,9 +6,10 @@
 #include <cstdio>
 #include <optional>
 
-#include "engine/capture.h"
+#include "engine/onboard/capture.h"
+#include "engine/onboard_defs.h"
 #include "engine/simulate.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
 
@@ -162,7 +163,7 @@ int RunSimulate(const SimulateOptions& opt) {
   std::optional<AtomicFile> capture;
   if (!opt.edges_path.empty()) {
     capture.emplace(opt.edges_path);
-    WriteCaptureHeader(capture->stream(), scene.sensor, scene.robots[static_cast<size_t>(edge_robot)].name);
+    WriteCaptureHeader(capture->stream(), MakeCaptureHeader(scene.sensor, scene.robots[static_cast<size_t>(edge_robot)].name));
   }
 
   std::vector<RobotRun> runs;

@@ -14,7 +14,7 @@
 
 #include "engine/statistics.h"
 #include "engine/study.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
 #include "workbench/render/chart.h"

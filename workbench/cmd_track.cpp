@@ -10,7 +10,7 @@
 #include <optional>
 
 #include "engine/track.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
 

@@ -8,8 +8,8 @@
 #include <cstdlib>
 
 #include "engine/pose.h"
-#include "engine/total.h"
-#include "engine/units.h"
+#include "engine/onboard/total.h"
+#include "engine/onboard/units.h"
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
 

@@ -4,7 +4,8 @@
 #include <sstream>
 #include <string>
 
-#include "engine/capture.h"
+#include "engine/onboard/capture.h"
+#include "engine/onboard_defs.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "engine/trajectory.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 #include "workbench/render/draw.h"
 #include "workbench/render/style.h"
 
@@ -28,8 +28,6 @@ constexpr Rgb kIrSource{0.55, 0.10, 0.55};
 constexpr double kShadowLength_m = 6.0;
 // the path drawn is sampled this often.
 constexpr double kPathStep_s = 0.05;
-
-double Cross(const Vector2d& a, const Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 // the turn of `robot` whose instant is nearest the frame's, or null.
 const TrackTurn* TurnAt(const TrackResult& track, int robot, double time_s) {
@@ -66,7 +64,7 @@ std::vector<MotionLegend> MotionLegendEntries(bool trajectories, bool shadows, b
 SceneDef SceneAtInstant(const SceneDef& scene, double time_s) {
   SceneDef s = scene;
   for (RobotDef& r : s.robots) {
-    r.pose = Trajectory(r).PoseAt(time_s);
+    r.pose = Trajectory(r.pose, r.trajectory).PoseAt(time_s);
     r.pose.heading_rad = WrapTwoPi(r.pose.heading_rad);
   }
   return s;
@@ -79,7 +77,7 @@ std::shared_ptr<const TrackResult> TrackForImages(const SceneDef& scene) {
 void DrawTrajectories(View& v, const SceneDef& scene, const MotionOverlay& motion, double scale, double z) {
   if (!motion.has()) return;
   for (size_t r = 0; r < scene.robots.size(); ++r) {
-    const Trajectory trajectory(scene.robots[r]);
+    const Trajectory trajectory(scene.robots[r].pose, scene.robots[r].trajectory);
     std::vector<Vector2d> path;
     for (double t = 0.0; t < motion.time_s; t += kPathStep_s) path.push_back(trajectory.PoseAt(t).pos_m);
     path.push_back(trajectory.PoseAt(motion.time_s).pos_m);

@@ -9,7 +9,7 @@
 #include <limits>
 
 #include "engine/optics.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 #include "workbench/render/colour_map.h"
 #include "workbench/render/draw.h"
 #include "workbench/render/motion_layers.h"
@@ -347,7 +347,7 @@ void DrawBeacons(View& v, const Ctx& c) {
     const double dy = ts.v == VAlign::kBottom ? off : ts.v == VAlign::kTop ? -off : 0.0;
     ts.background_opacity = 0.7;
     ts.background = kHall;
-    const std::string code = bd.code_index > 0 ? "C" + std::to_string(bd.code_index) : bd.code.name;
+    const std::string code = CodeLabel(bd);
     const std::string text = bd.name + "  " + code + "\n" + BitString(bd.code);
     v.Text(text, bd.pos_m, ts, dx, dy);
   }
@@ -537,7 +537,7 @@ std::string CaptionText(const SceneFrame& f) {
   const SceneDef& s = f.scene;
   std::string codes;
   for (const BeaconDef& b : s.beacons)
-    codes += (codes.empty() ? "" : ", ") + (b.code_index > 0 ? "C" + std::to_string(b.code_index) : b.code.name);
+    codes += (codes.empty() ? "" : ", ") + CodeLabel(b);
   double pmin = 1e9, pmax = 0;
   for (const BeaconDef& b : s.beacons) pmin = std::min(pmin, b.power_w), pmax = std::max(pmax, b.power_w);
   const std::string power = pmin == pmax ? Fmt("%g mW", pmin * 1e3) : Fmt("%g", pmin * 1e3) + "-" + Fmt("%g mW", pmax * 1e3);

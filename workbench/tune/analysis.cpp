@@ -6,7 +6,7 @@
 #include "engine/pose.h"
 #include "engine/precision_map.h"
 #include "engine/sweep.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 #include "workbench/tune/session.h"
 
 namespace beams::tune {
@@ -25,16 +25,9 @@ RobotHud RobotNumbers(const SceneDef& s, const render::RobotFrame& rf) {
   h.name = s.robots[static_cast<size_t>(rf.robot)].name;
   h.beacons = static_cast<int>(rf.views.size());
   const double sep = SeparationAngle_rad(s.sensor);
-  for (size_t a = 0; a < rf.views.size(); ++a) {
-    if (!rf.views[a].in_range()) continue;
-    ++h.visible;
-    for (size_t b = a + 1; b < rf.views.size(); ++b) {
-      if (!rf.views[b].in_range()) continue;
-      const double gap = std::abs(WrapPi(rf.views[a].bearing_rad - rf.views[b].bearing_rad));
-      if (WindowsMerge(gap, rf.views[a].half_window_rad, rf.views[b].half_window_rad, sep))
-        h.collisions.emplace_back(static_cast<int>(a), static_cast<int>(b));
-    }
-  }
+  for (const BeaconView& v : rf.views) h.visible += v.in_range() ? 1 : 0;
+  for (const ViewPair& p : PairsInRange(rf.views, sep))
+    if (p.merge()) h.collisions.emplace_back(p.a, p.b);
   return h;
 }
 

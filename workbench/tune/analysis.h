@@ -4,7 +4,7 @@
 // robot or the optics changed, the precision map (engine/precision_map.h) only when the
 // beacons or the optics changed — and the HUD numbers: worst / 95 % / mean predicted
 // 1-sigma position error over the table (the same map as `beams map`), beacons in range of
-// each robot and code collisions (engine/pose.h WindowsMerge). While a drag is going on
+// each robot and code collisions (engine/sweep.h PairsInRange). While a drag is going on
 // the map may be computed on a coarser grid; the HUD says which grid it shows.
 #pragma once
 

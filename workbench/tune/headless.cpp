@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <thread>
 
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 #include "workbench/render/image.h"
 
 namespace beams::tune {

@@ -8,7 +8,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams::tune {
 

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "engine/placement.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 #include "workbench/render/image.h"
 #include "workbench/tune/scene_patch.h"
 

@@ -26,7 +26,7 @@
 #include <future>
 
 #include "engine/placement.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 #include "workbench/render/draw.h"
 #include "workbench/render/offscreen.h"
 #include "workbench/render/scene_render.h"
@@ -754,7 +754,7 @@ void TuneView::ComposeOverlay() {
                                  : "(" + Fmt("%.0f", hud.cell_mm) + " mm grid, as beams map)");
   for (size_t r = 0; r < hud.robots.size(); ++r) text += "\n" + hud.RobotLine(s, r);
   const BeaconDef& b = s.beacons[static_cast<size_t>(session_->selected())];
-  text += "\nselected " + b.name + ": " + (b.code_index > 0 ? "C" + std::to_string(b.code_index) : b.code.name) + ", " +
+  text += "\nselected " + b.name + ": " + CodeLabel(b) + ", " +
           Fmt("%g", b.power_w * 1e3) + " mW   lens " + Fmt("%g", s.sensor.lens_area_m2 * 1e6) + " mm\u00b2" +
           (session_->dirty() ? "   * unsaved changes" : "");
   render::TextStyle ts;

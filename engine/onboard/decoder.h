@@ -11,8 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/code.h"
-#include "engine/scene.h"
+#include "code.h"
 
 namespace beams {
 
@@ -34,9 +33,6 @@ struct DecoderDef {
 
   bool Validate(std::string* why) const;
 };
-
-// the decoder of a scene: its sensor's timing and its beacons' codes, in beacon order.
-DecoderDef MakeDecoderDef(const SceneDef& scene);
 
 enum class DetectionStatus {
   kAccepted,      // one code, no bad duration

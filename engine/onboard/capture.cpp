@@ -1,4 +1,4 @@
-#include "engine/capture.h"
+#include "capture.h"
 
 #include <charconv>
 
@@ -55,9 +55,10 @@ bool CaptureReader::Next(Edge* edge) {
   return false;
 }
 
-void WriteCaptureHeader(std::ostream& out, const SensorDef& sensor, const std::string& robot) {
+void WriteCaptureHeader(std::ostream& out, const CaptureHeader& header) {
   out << "# beams capture v1: receiver edges latched by the capture module\n"
-      << "# robot=" << robot << " timer_hz=" << sensor.timer_hz << " steps_per_turn=" << sensor.steps_per_turn << "\n"
+      << "# robot=" << header.robot << " timer_hz=" << header.timer_hz << " steps_per_turn=" << header.steps_per_turn
+      << "\n"
       << "tick,level\n";
 }
 

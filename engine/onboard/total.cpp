@@ -1,4 +1,4 @@
-#include "engine/total.h"
+#include "total.h"
 
 #include <Eigen/Core>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "engine/units.h"
+#include "units.h"
 
 namespace beams {
 

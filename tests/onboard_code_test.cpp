@@ -1,9 +1,9 @@
 // code.h: the family C_i (eq. 6), loop distinctness (IV-D, 2) and p0, T0, phi0 (VI-B).
-#include "engine/code.h"
+#include "engine/onboard/code.h"
 
 #include <gtest/gtest.h>
 
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 namespace {

@@ -1,9 +1,9 @@
 // An extended Kalman filter on the pose (x, y, heading) that fuses wheel odometry with each
 // bearing as it arrives (paper section II-B3: an EKF "can take advantage of one angle at a
 // time"; section I-A: odometry and global positioning "are generally combined in a Kalman
-// filter"). Prediction composes the odometry increment (engine/odometry.h) with its random
+// filter"). Prediction composes the odometry increment (geometry.h Compose) with its random
 // walk covariance plus a floor for what the model lacks (scale errors, slips); the update
-// is the bearing model of engine/pose.h, atan2(beacon - position) - heading, with an
+// is the bearing model of least_squares.h, atan2(beacon - position) - heading, with an
 // innovation gate: a bearing whose normalised innovation exceeds gate_sigma is not used
 // (a ghost at a mirrored bearing, a mis-decoded window).
 #pragma once
@@ -11,24 +11,34 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "engine/scene.h"
+#include "geometry.h"
+#include "units.h"
 
 namespace beams {
 
+// what the filter knows of the wheel odometry: random walks whose variances grow with the
+// distance driven and the angle turned (the simulation's OdometryDef adds scale errors and
+// slips, which a filter cannot know).
+struct OdometryNoise {
+  double distance_sigma_m_per_sqrt_m = 0.003;  // 3 mm after 1 m
+  double yaw_sigma_rad_per_sqrt_rad = 0.01;    // 0.57 deg per sqrt(rad) turned
+  double yaw_sigma_rad_per_sqrt_m = 0.003;     // 0.17 deg per sqrt(m) driven
+};
+
+// the covariance of a body-frame increment (dx, dy, dtheta) under that model.
+Eigen::Matrix3d IncrementCovariance(const OdometryNoise& noise, const Eigen::Vector3d& increment);
+
 struct EkfOptions {
   double gate_sigma = 4.0;                      // |innovation| / sqrt(S) above this: gated
-  double bearing_sigma_floor_rad = 0.1 * 3.14159265358979323846 / 180.0;  // added in quadrature
+  double bearing_sigma_floor_rad = DegToRad(0.1);  // added in quadrature to every bearing sigma
   double initial_sigma_m = 0.01;                // start pose, 1 sigma
-  double initial_heading_sigma_rad = 1.0 * 3.14159265358979323846 / 180.0;
+  double initial_heading_sigma_rad = DegToRad(1.0);
   int reset_after = 8;                          // consecutive gated bearings: re-localise
   double process_sigma_m_per_sqrt_s = 0.002;    // floor of the position random walk
-  double process_sigma_rad_per_sqrt_s = 0.2 * 3.14159265358979323846 / 180.0;  // heading
+  double process_sigma_rad_per_sqrt_s = DegToRad(0.2);  // floor of the heading random walk
 
   bool Validate(std::string* why) const;
 };
-
-// the options a scene's "tracking" section asks for.
-EkfOptions EkfOptionsFrom(const SceneDef& scene);
 
 enum class EkfUpdate {
   kAccepted,       // the bearing corrected the state
@@ -40,7 +50,7 @@ const char* ToString(EkfUpdate update);
 
 class PoseEkf {
  public:
-  PoseEkf(const OdometryDef& odometry, const EkfOptions& options);
+  PoseEkf(const OdometryNoise& odometry, const EkfOptions& options);
 
   void Initialise(const Pose2& pose, const Eigen::Matrix3d& covariance);
   // move the state by a body-frame odometry increment (dx, dy, dtheta) taken over dt_s.
@@ -58,7 +68,7 @@ class PoseEkf {
   const EkfOptions& options() const { return options_; }
 
  private:
-  OdometryDef odometry_;
+  OdometryNoise odometry_;
   EkfOptions options_;
   bool initialised_ = false;
   Eigen::Vector3d x_ = Eigen::Vector3d::Zero();  // heading unwrapped

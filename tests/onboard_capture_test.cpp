@@ -1,5 +1,5 @@
 // capture.h: the "tick,level" capture format read as a stream, and its errors.
-#include "engine/capture.h"
+#include "engine/onboard/capture.h"
 
 #include <gtest/gtest.h>
 
@@ -21,7 +21,7 @@ std::vector<Edge> ReadAll(const std::string& text, std::string* error) {
 TEST(Capture, WrittenEdgesReadBack) {
   const std::vector<Edge> edges = {{10, 1}, {30, 0}, {50, 1}, {90, 0}};
   std::ostringstream out;
-  WriteCaptureHeader(out, SensorDef{}, "R1");
+  WriteCaptureHeader(out, CaptureHeader{625000.0, 62400, "R1"});
   for (const Edge& e : edges) WriteCaptureEdge(out, e);
   std::string error;
   EXPECT_EQ(ReadAll(out.str(), &error), edges);

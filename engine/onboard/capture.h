@@ -10,7 +10,7 @@
 #include <ostream>
 #include <string>
 
-#include "engine/decoder.h"
+#include "decoder.h"
 
 namespace beams {
 
@@ -35,8 +35,15 @@ class CaptureReader {
   bool seen_data_ = false;
 };
 
+// what a capture file's header records: the timer the ticks count and the robot.
+struct CaptureHeader {
+  double timer_hz = 625000.0;
+  int steps_per_turn = 62400;
+  std::string robot;
+};
+
 // the first lines of a capture file written by beams.
-void WriteCaptureHeader(std::ostream& out, const SensorDef& sensor, const std::string& robot);
+void WriteCaptureHeader(std::ostream& out, const CaptureHeader& header);
 void WriteCaptureEdge(std::ostream& out, const Edge& edge);
 
 }  // namespace beams

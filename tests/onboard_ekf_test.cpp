@@ -1,14 +1,13 @@
 // ekf.h: the prediction and the bearing update against their closed forms (a beacon straight
 // ahead at distance D), the innovation gate, convergence from an offset start on exact
 // bearings, and the guards (no state yet, a beacon on the robot, bad options).
-#include "engine/ekf.h"
+#include "engine/onboard/ekf.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "engine/odometry.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 namespace {
@@ -17,7 +16,7 @@ constexpr double kTolerance = 1e-12;
 
 // an EKF without the process floor, with the given odometry random walks.
 PoseEkf Filter(double k_distance = 0.01, double gate = 4.0) {
-  OdometryDef odo;
+  OdometryNoise odo;
   odo.distance_sigma_m_per_sqrt_m = k_distance;
   odo.yaw_sigma_rad_per_sqrt_rad = 0.0;
   odo.yaw_sigma_rad_per_sqrt_m = 0.0;
@@ -116,12 +115,23 @@ TEST(Ekf, GuardsAndOptions) {
   o = EkfOptions{};
   o.reset_after = 0;
   EXPECT_FALSE(o.Validate(&why));
-  // the scene's tracking section feeds the options.
-  SceneDef s = DefaultScene();
-  s.tracking.ekf_gate_sigma = 7.0;
-  s.tracking.bearing_sigma_floor_rad = 0.0;
-  EXPECT_EQ(EkfOptionsFrom(s).gate_sigma, 7.0);
-  EXPECT_EQ(EkfOptionsFrom(s).bearing_sigma_floor_rad, 0.0);
+}
+
+TEST(Ekf, IncrementCovarianceIsTheClosedForm) {
+  OdometryNoise d;
+  d.distance_sigma_m_per_sqrt_m = 0.01;
+  d.yaw_sigma_rad_per_sqrt_rad = 0.02;
+  d.yaw_sigma_rad_per_sqrt_m = 0.005;
+  // a 3-4-5 increment (ds = 0.05 m along (0.8, 0.6)) with a 0.1 rad turn.
+  const Eigen::Matrix3d q = IncrementCovariance(d, Eigen::Vector3d(0.04, 0.03, -0.1));
+  const double var_s = 0.01 * 0.01 * 0.05;
+  EXPECT_NEAR(q(0, 0), var_s * 0.64, 1e-15);
+  EXPECT_NEAR(q(0, 1), var_s * 0.48, 1e-15);
+  EXPECT_NEAR(q(1, 1), var_s * 0.36, 1e-15);
+  EXPECT_NEAR(q(2, 2), 0.02 * 0.02 * 0.1 + 0.005 * 0.005 * 0.05, 1e-15);
+  EXPECT_EQ(q(0, 2), 0.0);
+  // no motion: no uncertainty.
+  EXPECT_EQ(IncrementCovariance(d, Eigen::Vector3d::Zero()).norm(), 0.0);
 }
 
 }  // namespace

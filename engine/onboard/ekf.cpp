@@ -1,11 +1,24 @@
-#include "engine/ekf.h"
+#include "ekf.h"
 
 #include <cmath>
 
-#include "engine/odometry.h"
-#include "engine/units.h"
+#include "units.h"
 
 namespace beams {
+
+Eigen::Matrix3d IncrementCovariance(const OdometryNoise& def, const Eigen::Vector3d& inc) {
+  const double ds = std::hypot(inc.x(), inc.y()), dtheta = std::abs(inc.z());
+  const double kd = def.distance_sigma_m_per_sqrt_m;
+  const double kr = def.yaw_sigma_rad_per_sqrt_rad, km = def.yaw_sigma_rad_per_sqrt_m;
+  Eigen::Matrix3d q = Eigen::Matrix3d::Zero();
+  // the random walk along the direction of travel (body frame), and on the angle.
+  if (ds > 0.0) {
+    const Eigen::Vector2d u(inc.x() / ds, inc.y() / ds);
+    q.topLeftCorner<2, 2>() = kd * kd * ds * u * u.transpose();
+  }
+  q(2, 2) = kr * kr * dtheta + km * km * ds;
+  return q;
+}
 
 bool EkfOptions::Validate(std::string* why) const {
   auto fail = [&](const char* text) {
@@ -22,17 +35,6 @@ bool EkfOptions::Validate(std::string* why) const {
   return true;
 }
 
-EkfOptions EkfOptionsFrom(const SceneDef& scene) {
-  const TrackingDef& t = scene.tracking;
-  EkfOptions o;
-  o.gate_sigma = t.ekf_gate_sigma;
-  o.bearing_sigma_floor_rad = t.bearing_sigma_floor_rad;
-  o.initial_sigma_m = t.ekf_initial_sigma_m;
-  o.initial_heading_sigma_rad = t.ekf_initial_heading_sigma_rad;
-  o.reset_after = t.ekf_reset_after;
-  return o;
-}
-
 const char* ToString(EkfUpdate update) {
   switch (update) {
     case EkfUpdate::kAccepted: return "accepted";
@@ -43,7 +45,7 @@ const char* ToString(EkfUpdate update) {
   return "degenerate";
 }
 
-PoseEkf::PoseEkf(const OdometryDef& odometry, const EkfOptions& options) : odometry_(odometry), options_(options) {}
+PoseEkf::PoseEkf(const OdometryNoise& odometry, const EkfOptions& options) : odometry_(odometry), options_(options) {}
 
 void PoseEkf::Initialise(const Pose2& pose, const Eigen::Matrix3d& covariance) {
   x_ = Eigen::Vector3d(pose.pos_m.x(), pose.pos_m.y(), pose.heading_rad);

@@ -1,10 +1,10 @@
 // decoder.h on hand-built edge streams: one beacon, two overlapping beacons (Figure 11),
 // a stray noise burst, timeout grouping, a constant code, wrap-around at the zero switch.
-#include "engine/decoder.h"
+#include "engine/onboard/decoder.h"
 
 #include <gtest/gtest.h>
 
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 namespace {

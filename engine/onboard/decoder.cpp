@@ -1,9 +1,9 @@
-#include "engine/decoder.h"
+#include "decoder.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "engine/units.h"
+#include "units.h"
 
 namespace beams {
 
@@ -49,19 +49,6 @@ bool DecoderDef::Validate(std::string* why) const {
   if (steps_per_turn < 1) return fail("steps_per_turn must be >= 1");
   if (codes.empty()) return fail("the code table is empty");
   return CheckFamilyDistinct(codes, why);
-}
-
-DecoderDef MakeDecoderDef(const SceneDef& scene) {
-  const SensorDef& s = scene.sensor;
-  DecoderDef d;
-  d.bit_ticks = s.bit_s * s.timer_hz;
-  d.timeout_ticks = s.separation_bits * d.bit_ticks;
-  d.bit_tolerance = s.bit_tolerance;
-  d.min_code_hits = s.min_code_hits;
-  d.steps_per_turn = s.steps_per_turn;
-  d.zero_reference_rad = s.zero_reference_rad;
-  for (const BeaconDef& b : scene.beacons) d.codes.push_back(b.code);
-  return d;
 }
 
 const char* ToString(DetectionStatus status) {

@@ -1,13 +1,13 @@
 // ToTal (engine/total.h) against poses whose bearings are computed from the geometry, the
 // paper's own cotangent formulas for D, and hand-made special cases.
-#include "engine/total.h"
+#include "engine/onboard/total.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 namespace {

@@ -1,4 +1,4 @@
-#include "engine/code.h"
+#include "code.h"
 
 #include <algorithm>
 

@@ -1,0 +1,26 @@
+#include "engine/onboard_defs.h"
+
+namespace beams {
+
+DecoderDef MakeDecoderDef(const SceneDef& scene) {
+  const SensorDef& s = scene.sensor;
+  DecoderDef d;
+  d.bit_ticks = s.bit_s * s.timer_hz;
+  d.timeout_ticks = s.separation_bits * d.bit_ticks;
+  d.bit_tolerance = s.bit_tolerance;
+  d.min_code_hits = s.min_code_hits;
+  d.steps_per_turn = s.steps_per_turn;
+  d.zero_reference_rad = s.zero_reference_rad;
+  for (const BeaconDef& b : scene.beacons) d.codes.push_back(b.code);
+  return d;
+}
+
+CaptureHeader MakeCaptureHeader(const SensorDef& sensor, const std::string& robot) {
+  CaptureHeader h;
+  h.timer_hz = sensor.timer_hz;
+  h.steps_per_turn = sensor.steps_per_turn;
+  h.robot = robot;
+  return h;
+}
+
+}  // namespace beams
