@@ -33,12 +33,14 @@ gtest_discover_tests(beams_engine_tests DISCOVERY_TIMEOUT 60)
 add_executable(beams_cli_tests
   workbench_cli_test.cpp
   workbench_determinism_test.cpp
+  workbench_drawing_loader_test.cpp
   workbench_interrupt_test.cpp
   workbench_positioning_cli_test.cpp
   workbench_study_cli_test.cpp
   workbench_track_cli_test.cpp
 )
-target_compile_definitions(beams_cli_tests PRIVATE BEAMS_EXE="$<TARGET_FILE:beams>" BEAMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(beams_cli_tests PRIVATE BEAMS_EXE="$<TARGET_FILE:beams>" BEAMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  BEAMS_BINARY_DIR="${PROJECT_BINARY_DIR}" BEAMS_CMAKE="${CMAKE_COMMAND}" BEAMS_INSTALL_BINDIR="${CMAKE_INSTALL_BINDIR}")
 target_include_directories(beams_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(beams_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json beams_warnings)
 add_dependencies(beams_cli_tests beams)

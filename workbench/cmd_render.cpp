@@ -1,126 +1,18 @@
 // `beams render`: one scene to a PNG on the off-screen path (docs/rendering.md), written
-// atomically; the scene's "render" section gives the defaults, options override them.
-#include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <optional>
-#include <regex>
-
-#include <fmt/format.h>
-
+// atomically; the scene's "render" section gives the defaults, options override them. The
+// options are parsed here; the drawing runs in the drawing module (drawing/drawing.h).
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
-#include "workbench/render/image.h"
-#include "workbench/render/motion_layers.h"
-#include "workbench/render/scene_frame.h"
-#include "workbench/render/scene_render.h"
+#include "workbench/drawing/drawing.h"
+#include "workbench/render/layers.h"
 #include "workbench/watch.h"
 
 namespace beams::cli {
 
-namespace {
-
-struct RenderCliOptions {
-  std::string scene_path;
-  std::string out_path;
-  std::string size;
-  std::vector<std::string> layers;
-  std::optional<int> turns;
-  std::optional<uint64_t> seed;
-  bool watch = false;
-  std::optional<double> time_s;  // the instant drawn (robots on trajectories)
-  std::string frames_dir;        // a numbered frame sequence of the run
-  double fps = 2.0;
-};
-
-// "1600x1100" -> (1600, 1100), or InputError.
-void ParseSize(const std::string& text, int* w, int* h) {
-  static const std::regex kSize(R"(^\s*([0-9]{1,5})\s*[xX]\s*([0-9]{1,5})\s*$)");
-  std::smatch m;
-  if (!std::regex_match(text, m, kSize))
-    throw InputError("--size: expected WIDTHxHEIGHT in pixels (e.g. 1600x1100), found \"" + text + "\"");
-  *w = std::stoi(m[1]);
-  *h = std::stoi(m[2]);
-}
-
-// the most frames one --frames run writes.
-constexpr int kMaxFrames = 100000;
-
-// the frames of a run: frame_00000.png ... one every 1/fps s of scene time (issue 7).
-int RenderFrames(const RenderCliOptions& opt, const SceneDef& scene, const render::RenderOptions& ro,
-                 const render::FrameOptions& fo, const std::shared_ptr<const TrackResult>& track) {
-  if (!track) throw InputError("--frames: expected a scene whose robots have trajectories, found none in " + opt.scene_path);
-  // frame_00000 .. frame_99999: the names sort in time order.
-  const double frames = std::floor(track->duration_s * opt.fps + 1e-9) + 1.0;
-  if (frames > kMaxFrames)
-    throw InputError(fmt::format("--fps: expected at most {} frames, found {:.0f} ({} s of run at {} frames per second)",
-                                 kMaxFrames, frames, track->duration_s, opt.fps));
-  std::error_code ec;
-  std::filesystem::create_directories(opt.frames_dir, ec);
-  if (ec || !std::filesystem::is_directory(opt.frames_dir))
-    throw InputError("--frames: expected a folder that can be created, found \"" + opt.frames_dir + "\"");
-  const int count = static_cast<int>(frames);
-  render::SceneRenderer renderer;
-  std::string why;
-  for (int k = 0; k < count; ++k) {
-    const double t = k / opt.fps;
-    render::SceneFrame frame = render::BuildSceneFrame(render::SceneAtInstant(scene, t), fo);
-    frame.motion = render::MotionOverlay{track, t};
-    render::RgbaImage image;
-    if (!renderer.Render(frame, ro, &image, &why)) throw RuntimeFailure("render: " + why);
-    char name[32];
-    std::snprintf(name, sizeof name, "/frame_%05d.png", k);
-    WriteFileAtomically(opt.frames_dir + name, render::EncodePng(image));
-    SetProgress("beams render: " + std::to_string(k + 1) + " of " + std::to_string(count) + " frames written");
-  }
-  std::printf("beams render: wrote %d frames to %s (%dx%d, %g frames per scene second, seed %llu)\n", count,
-              opt.frames_dir.c_str(), ro.width_px, ro.height_px, opt.fps, static_cast<unsigned long long>(scene.seed));
-  return kExitOk;
-}
-
-int RunRender(const RenderCliOptions& opt) {
-  SceneDef scene = LoadSceneOrThrow(opt.scene_path);
-  if (opt.seed) scene.seed = *opt.seed;
-  render::RenderOptions ro;
-  std::string why;
-  if (!render::RenderOptionsFrom(scene, &ro, &why)) throw InputError(opt.scene_path + ": render.layers: " + why);
-  if (!opt.size.empty()) ParseSize(opt.size, &ro.width_px, &ro.height_px);
-  if (!opt.layers.empty() && !render::ParseLayers(opt.layers, ro.layers, &ro.layers, &why))
-    throw InputError("--layers: " + why);
-  if (!ro.Validate(&why)) throw InputError((opt.size.empty() ? opt.scene_path + ": render." : std::string("--")) + why);
-  render::FrameOptions fo = render::FrameOptionsFrom(scene);
-  if (opt.turns) fo.turns = *opt.turns;
-  fo.precision_map = ro.layers.has(render::Layer::kHeatmap);
-  fo.estimates = ro.layers.has(render::Layer::kEllipses);
-  if (!fo.Validate(&why)) throw InputError("--" + why);
-  // robots on trajectories: the run is tracked once, each image shows one instant.
-  bool moving = false;
-  for (const RobotDef& r : scene.robots) moving = moving || !r.trajectory.empty();
-  const std::shared_ptr<const TrackResult> track = moving ? render::TrackForImages(scene) : nullptr;
-  if (!opt.frames_dir.empty()) return RenderFrames(opt, scene, ro, fo, track);
-  if (opt.out_path.empty()) throw InputError("render: expected -o FILE.png or --frames DIR, found neither");
-  // the output folder is checked before any work.
-  AtomicFile out(opt.out_path);
-
-  const double t = opt.time_s ? *opt.time_s : (track ? track->duration_s : 0.0);
-  render::SceneFrame frame = render::BuildSceneFrame(track ? render::SceneAtInstant(scene, t) : scene, fo);
-  frame.motion = render::MotionOverlay{track, t};
-  render::SceneRenderer renderer;
-  render::RgbaImage image;
-  if (!renderer.Render(frame, ro, &image, &why)) throw RuntimeFailure("render: " + why);
-  const std::string png = render::EncodePng(image);
-  out.stream().write(png.data(), static_cast<std::streamsize>(png.size()));
-  out.Commit();
-  std::printf("beams render: wrote %s (%dx%d, seed %llu, %d turns)\n", opt.out_path.c_str(), image.width, image.height,
-              static_cast<unsigned long long>(scene.seed), fo.turns);
-  return kExitOk;
-}
-
-}  // namespace
-
 void RegisterRender(CLI::App& app) {
   AddCommand(app, "render", "render a scene to a PNG image, off-screen (no display needed)", [](CLI::App* cmd) {
-    auto opt = std::make_shared<RenderCliOptions>();
+    auto opt = std::make_shared<RenderCommand>();
+    auto watch = std::make_shared<bool>(false);
     cmd->add_option("scene", opt->scene_path, "scene file (JSON, see docs/scene-format.md)")->required();
     cmd->add_option("-o,--output", opt->out_path, "output PNG file (written atomically); or --frames DIR");
     cmd->add_option("--size", opt->size, "image size WIDTHxHEIGHT in pixels (default: the scene's, else 1600x1100)");
@@ -133,12 +25,15 @@ void RegisterRender(CLI::App& app) {
     cmd->add_option("--turns", opt->turns, "turns simulated for windows, rays and the Monte Carlo scatter")
         ->check(CLI::Range(1, 100000));
     cmd->add_option("--seed", opt->seed, "random seed (overrides the scene's seed)");
-    cmd->add_flag("--watch", opt->watch, "render again whenever the scene file changes (Ctrl-C stops)");
+    cmd->add_flag("--watch", *watch, "render again whenever the scene file changes (Ctrl-C stops)");
     cmd->add_option("--time", opt->time_s, "scene time drawn, s (robots on trajectories; default: the end of the run)")
         ->check(CLI::Range(0.0, 1e5));
     cmd->add_option("--frames", opt->frames_dir, "write a numbered frame sequence of the run to this folder");
     cmd->add_option("--fps", opt->fps, "frames per second of scene time for --frames (default 2)")->check(CLI::Range(0.01, 100.0));
-    return [opt] { return opt->watch ? WatchFile(opt->scene_path, [opt] { return RunRender(*opt); }) : RunRender(*opt); };
+    return [opt, watch] {
+      const auto once = [opt] { return Drawing().render(*opt); };
+      return *watch ? WatchFile(opt->scene_path, once) : once();
+    };
   });
 }
 

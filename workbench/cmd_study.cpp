@@ -17,6 +17,7 @@
 #include "engine/units.h"
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
+#include "workbench/drawing/drawing.h"
 #include "workbench/render/chart.h"
 
 namespace beams::cli {
@@ -281,7 +282,7 @@ struct CurvesOptions {
 // one chart of the curves, rendered to DIR/<stem>.png.
 void WriteChart(render::ChartDef chart, const std::string& path, const CurvesOptions& opt) {
   std::string why;
-  if (!render::RenderChartPng(chart, path, opt.width_px, opt.height_px, &why))
+  if (!Drawing().chart_png(chart, path, opt.width_px, opt.height_px, &why))
     throw RuntimeFailure(path + ": cannot render the chart (" + why + ")");
   std::fprintf(stderr, "beams study curves: wrote %s\n", path.c_str());
 }

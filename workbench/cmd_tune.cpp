@@ -1,106 +1,16 @@
-// `beams tune`: tune beacon placement live (issue 6; docs/workbench.md). In a desktop
-// session a window (workbench/tune/sdl_window.h) shows the off-screen frames; without one,
-// --headless --script FILE replays a script through the same interactor and widgets.
-// Closing with unsaved changes keeps a recovery copy next to the scene.
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
-
+// `beams tune`: tune beacon placement live (docs/workbench.md). The options are parsed
+// here; the window, the headless replay and the session run in the drawing module
+// (drawing/drawing.h, drawing/tune_command.cpp).
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
-#include "workbench/tune/headless.h"
-#include "workbench/tune/sdl_window.h"
-#include "workbench/tune/tune_view.h"
+#include "workbench/drawing/drawing.h"
 
 namespace beams::cli {
-
-namespace {
-
-struct TuneOptions {
-  std::string scene_path;
-  bool headless = false;
-  std::string script_path;
-  std::string out_dir;
-  std::string save_as;
-  int width_px = 1024;
-  int height_px = 683;
-};
-
-constexpr const char* kHowHeadless =
-    "run it headless instead: beams tune SCENE --headless --script FILE [-o DIR] (the script language is in "
-    "docs/workbench.md)";
-
-tune::Script ReadScript(const std::string& path, const SceneDef& scene) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": the script cannot be read");
-  std::ostringstream text;
-  text << in.rdbuf();
-  tune::Script script = tune::ParseScript(text.str(), path);
-  if (!script.ok) throw InputError(script.message);
-  tune::ScriptScene names;
-  for (const BeaconDef& b : scene.beacons) names.beacons.push_back(b.name);
-  for (const RobotDef& r : scene.robots) names.robots.push_back(r.name);
-  names.code_family_size = scene.sensor.code_family_size;
-  if (!tune::ResolveScript(names, path, &script)) throw InputError(script.message);
-  return script;
-}
-
-// the end of a session: unsaved changes go to the recovery copy.
-void KeepUnsaved(tune::Session& session) {
-  if (!session.dirty()) return;
-  std::string message;
-  if (!session.WriteRecovery(&message)) throw RuntimeFailure(message);
-  std::printf("beams tune: %s\n", message.c_str());
-}
-
-int RunTune(const TuneOptions& opt) {
-  tune::Session session;
-  std::string why;
-  if (!session.Load(opt.scene_path, &why)) throw InputError(why);
-  tune::ViewOptions vo;
-  vo.width_px = opt.width_px;
-  vo.height_px = opt.height_px;
-  if (!opt.headless && !opt.script_path.empty()) throw InputError("--script replays only with --headless");
-  if (opt.headless && opt.script_path.empty()) throw InputError("--headless needs --script FILE (see docs/workbench.md)");
-  if (!opt.headless && !tune::HaveDisplay(&why)) throw InputError(why + "; " + kHowHeadless);
-  // where frames and saves go: -o DIR (checked before any work), else next to the scene.
-  const std::string dir = opt.out_dir.empty() ? "." : opt.out_dir;
-  if (!opt.out_dir.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (!std::filesystem::is_directory(dir)) throw InputError("-o " + dir + ": not a folder that can be created");
-  }
-  vo.png_dir = dir;
-  if (!opt.save_as.empty()) session.set_save_path(opt.save_as);
-  else if (!opt.out_dir.empty()) session.set_save_path((std::filesystem::path(dir) / std::filesystem::path(opt.scene_path).filename()).string());
-
-  tune::Script script;
-  if (opt.headless) script = ReadScript(opt.script_path, session.scene());
-  tune::TuneView view(&session, vo);
-  if (!view.Init(&why)) throw RuntimeFailure("tune: " + why);
-  std::printf("beams tune: %s, %d beacons; saves go to %s; view %.1f px/m (1 px = %.2f mm)\n", session.scene().name.c_str(),
-              static_cast<int>(session.scene().beacons.size()), session.save_path().c_str(), view.px_per_m(),
-              1e3 / view.px_per_m());
-  if (opt.headless) {
-    const tune::ReplayResult r = tune::ReplayScript(view, script, opt.script_path, dir, stdout);
-    if (!r.ok) throw RuntimeFailure(r.error);
-    KeepUnsaved(session);
-    return kExitOk;
-  }
-  view.on_message = [](const std::string& m) { std::printf("beams tune: %s\n", m.c_str()); };
-  const bool shown = tune::RunWindow(view, "beams tune - " + session.scene().name, &why);
-  KeepUnsaved(session);
-  if (!shown) throw InputError(why + "; " + kHowHeadless);
-  return kExitOk;
-}
-
-}  // namespace
 
 void RegisterTune(CLI::App& app) {
   AddCommand(app, "tune", "tune beacon placement live in a window, or replay a script headless (docs/workbench.md)",
              [](CLI::App* cmd) {
-               auto opt = std::make_shared<TuneOptions>();
+               auto opt = std::make_shared<TuneCommand>();
                cmd->add_option("scene", opt->scene_path, "scene file (JSON, see docs/scene-format.md)")->required();
                cmd->add_flag("--headless", opt->headless, "no window: replay --script through the same interactor");
                cmd->add_option("--script", opt->script_path, "the interactions to replay (docs/workbench.md \"Script\")");
@@ -109,7 +19,7 @@ void RegisterTune(CLI::App& app) {
                cmd->add_option("--save-as", opt->save_as, "where 's' saves (default: SCENE, or DIR/SCENE with -o)");
                cmd->add_option("--width", opt->width_px, "window width in pixels")->check(CLI::Range(640, 4096));
                cmd->add_option("--height", opt->height_px, "window height in pixels")->check(CLI::Range(480, 4096));
-               return [opt] { return RunTune(*opt); };
+               return [opt] { return Drawing().tune(*opt); };
              });
 }
 

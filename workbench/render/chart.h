@@ -9,18 +9,9 @@
 #include <vector>
 
 #include "workbench/render/image.h"
+#include "workbench/render/rgb.h"
 
 namespace beams::render {
-
-// a colour, each channel in [0, 1].
-struct Rgb {
-  double r = 0.0;
-  double g = 0.0;
-  double b = 0.0;
-};
-
-// the i-th colour of a fixed palette of 8 well-separated colours (cycles).
-Rgb PaletteColour(int i);
 
 // one curve: points (xs[i], ys[i]) joined in order.
 struct ChartSeries {

@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "workbench/render/chart.h"
+#include "workbench/render/rgb.h"
 
 namespace beams::render {
 

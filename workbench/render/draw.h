@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "workbench/render/chart.h"
+#include "workbench/render/rgb.h"
 
 namespace beams::render {
 

@@ -3,7 +3,7 @@
 // and background colours, shared by the scene layers and the charts.
 #pragma once
 
-#include "workbench/render/chart.h"
+#include "workbench/render/rgb.h"
 
 class vtkTextProperty;
 

@@ -1,0 +1,11 @@
+// The drawing commands inside the module (drawing.h's entry points), one file each.
+#pragma once
+
+#include "workbench/drawing/drawing.h"
+
+namespace beams::cli {
+
+int RunRender(const RenderCommand& command);
+int RunTune(const TuneCommand& command);
+
+}  // namespace beams::cli

@@ -1,0 +1,108 @@
+// `beams render` in the drawing module (drawing.h): one scene to a PNG on the off-screen
+// path (docs/rendering.md), written atomically, or a numbered frame sequence of a run; the
+// scene's "render" section gives the defaults, options override them.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <regex>
+
+#include <fmt/format.h>
+
+#include "workbench/cli_common.h"
+#include "workbench/drawing/commands.h"
+#include "workbench/render/image.h"
+#include "workbench/render/motion_layers.h"
+#include "workbench/render/scene_frame.h"
+#include "workbench/render/scene_render.h"
+
+namespace beams::cli {
+
+namespace {
+
+// "1600x1100" -> (1600, 1100), or InputError.
+void ParseSize(const std::string& text, int* w, int* h) {
+  static const std::regex kSize(R"(^\s*([0-9]{1,5})\s*[xX]\s*([0-9]{1,5})\s*$)");
+  std::smatch m;
+  if (!std::regex_match(text, m, kSize))
+    throw InputError("--size: expected WIDTHxHEIGHT in pixels (e.g. 1600x1100), found \"" + text + "\"");
+  *w = std::stoi(m[1]);
+  *h = std::stoi(m[2]);
+}
+
+// the most frames one --frames run writes.
+constexpr int kMaxFrames = 100000;
+
+// the frames of a run: frame_00000.png ... one every 1/fps s of scene time.
+int RenderFrames(const RenderCommand& opt, const SceneDef& scene, const render::RenderOptions& ro,
+                 const render::FrameOptions& fo, const std::shared_ptr<const TrackResult>& track) {
+  if (!track) throw InputError("--frames: expected a scene whose robots have trajectories, found none in " + opt.scene_path);
+  // frame_00000 .. frame_99999: the names sort in time order.
+  const double frames = std::floor(track->duration_s * opt.fps + 1e-9) + 1.0;
+  if (frames > kMaxFrames)
+    throw InputError(fmt::format("--fps: expected at most {} frames, found {:.0f} ({} s of run at {} frames per second)",
+                                 kMaxFrames, frames, track->duration_s, opt.fps));
+  std::error_code ec;
+  std::filesystem::create_directories(opt.frames_dir, ec);
+  if (ec || !std::filesystem::is_directory(opt.frames_dir))
+    throw InputError("--frames: expected a folder that can be created, found \"" + opt.frames_dir + "\"");
+  const int count = static_cast<int>(frames);
+  render::SceneRenderer renderer;
+  std::string why;
+  for (int k = 0; k < count; ++k) {
+    const double t = k / opt.fps;
+    render::SceneFrame frame = render::BuildSceneFrame(render::SceneAtInstant(scene, t), fo);
+    frame.motion = render::MotionOverlay{track, t};
+    render::RgbaImage image;
+    if (!renderer.Render(frame, ro, &image, &why)) throw RuntimeFailure("render: " + why);
+    char name[32];
+    std::snprintf(name, sizeof name, "/frame_%05d.png", k);
+    WriteFileAtomically(opt.frames_dir + name, render::EncodePng(image));
+    SetProgress("beams render: " + std::to_string(k + 1) + " of " + std::to_string(count) + " frames written");
+  }
+  std::printf("beams render: wrote %d frames to %s (%dx%d, %g frames per scene second, seed %llu)\n", count,
+              opt.frames_dir.c_str(), ro.width_px, ro.height_px, opt.fps, static_cast<unsigned long long>(scene.seed));
+  return kExitOk;
+}
+
+}  // namespace
+
+int RunRender(const RenderCommand& opt) {
+  SceneDef scene = LoadSceneOrThrow(opt.scene_path);
+  if (opt.seed) scene.seed = *opt.seed;
+  render::RenderOptions ro;
+  std::string why;
+  if (!render::RenderOptionsFrom(scene, &ro, &why)) throw InputError(opt.scene_path + ": render.layers: " + why);
+  if (!opt.size.empty()) ParseSize(opt.size, &ro.width_px, &ro.height_px);
+  if (!opt.layers.empty() && !render::ParseLayers(opt.layers, ro.layers, &ro.layers, &why))
+    throw InputError("--layers: " + why);
+  if (!ro.Validate(&why)) throw InputError((opt.size.empty() ? opt.scene_path + ": render." : std::string("--")) + why);
+  render::FrameOptions fo = render::FrameOptionsFrom(scene);
+  if (opt.turns) fo.turns = *opt.turns;
+  fo.precision_map = ro.layers.has(render::Layer::kHeatmap);
+  fo.estimates = ro.layers.has(render::Layer::kEllipses);
+  if (!fo.Validate(&why)) throw InputError("--" + why);
+  // robots on trajectories: the run is tracked once, each image shows one instant.
+  bool moving = false;
+  for (const RobotDef& r : scene.robots) moving = moving || !r.trajectory.empty();
+  const std::shared_ptr<const TrackResult> track = moving ? render::TrackForImages(scene) : nullptr;
+  if (!opt.frames_dir.empty()) return RenderFrames(opt, scene, ro, fo, track);
+  if (opt.out_path.empty()) throw InputError("render: expected -o FILE.png or --frames DIR, found neither");
+  // the output folder is checked before any work.
+  AtomicFile out(opt.out_path);
+
+  const double t = opt.time_s ? *opt.time_s : (track ? track->duration_s : 0.0);
+  render::SceneFrame frame = render::BuildSceneFrame(track ? render::SceneAtInstant(scene, t) : scene, fo);
+  frame.motion = render::MotionOverlay{track, t};
+  render::SceneRenderer renderer;
+  render::RgbaImage image;
+  if (!renderer.Render(frame, ro, &image, &why)) throw RuntimeFailure("render: " + why);
+  const std::string png = render::EncodePng(image);
+  out.stream().write(png.data(), static_cast<std::streamsize>(png.size()));
+  out.Commit();
+  std::printf("beams render: wrote %s (%dx%d, seed %llu, %d turns)\n", opt.out_path.c_str(), image.width, image.height,
+              static_cast<unsigned long long>(scene.seed), fo.turns);
+  return kExitOk;
+}
+
+}  // namespace beams::cli

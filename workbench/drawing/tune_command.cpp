@@ -1,0 +1,90 @@
+// `beams tune` in the drawing module (drawing.h; docs/workbench.md). In a desktop session a
+// window (workbench/tune/sdl_window.h) shows the off-screen frames; without one,
+// --headless --script FILE replays a script through the same interactor and widgets.
+// Closing with unsaved changes keeps a recovery copy next to the scene.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "workbench/cli_common.h"
+#include "workbench/drawing/commands.h"
+#include "workbench/tune/headless.h"
+#include "workbench/tune/sdl_window.h"
+#include "workbench/tune/tune_view.h"
+
+namespace beams::cli {
+
+namespace {
+
+constexpr const char* kHowHeadless =
+    "run it headless instead: beams tune SCENE --headless --script FILE [-o DIR] (the script language is in "
+    "docs/workbench.md)";
+
+tune::Script ReadScript(const std::string& path, const SceneDef& scene) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": the script cannot be read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  tune::Script script = tune::ParseScript(text.str(), path);
+  if (!script.ok) throw InputError(script.message);
+  tune::ScriptScene names;
+  for (const BeaconDef& b : scene.beacons) names.beacons.push_back(b.name);
+  for (const RobotDef& r : scene.robots) names.robots.push_back(r.name);
+  names.code_family_size = scene.sensor.code_family_size;
+  if (!tune::ResolveScript(names, path, &script)) throw InputError(script.message);
+  return script;
+}
+
+// the end of a session: unsaved changes go to the recovery copy.
+void KeepUnsaved(tune::Session& session) {
+  if (!session.dirty()) return;
+  std::string message;
+  if (!session.WriteRecovery(&message)) throw RuntimeFailure(message);
+  std::printf("beams tune: %s\n", message.c_str());
+}
+
+}  // namespace
+
+int RunTune(const TuneCommand& opt) {
+  tune::Session session;
+  std::string why;
+  if (!session.Load(opt.scene_path, &why)) throw InputError(why);
+  tune::ViewOptions vo;
+  vo.width_px = opt.width_px;
+  vo.height_px = opt.height_px;
+  if (!opt.headless && !opt.script_path.empty()) throw InputError("--script replays only with --headless");
+  if (opt.headless && opt.script_path.empty()) throw InputError("--headless needs --script FILE (see docs/workbench.md)");
+  if (!opt.headless && !tune::HaveDisplay(&why)) throw InputError(why + "; " + kHowHeadless);
+  // where frames and saves go: -o DIR (checked before any work), else next to the scene.
+  const std::string dir = opt.out_dir.empty() ? "." : opt.out_dir;
+  if (!opt.out_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (!std::filesystem::is_directory(dir)) throw InputError("-o " + dir + ": not a folder that can be created");
+  }
+  vo.png_dir = dir;
+  if (!opt.save_as.empty()) session.set_save_path(opt.save_as);
+  else if (!opt.out_dir.empty()) session.set_save_path((std::filesystem::path(dir) / std::filesystem::path(opt.scene_path).filename()).string());
+
+  tune::Script script;
+  if (opt.headless) script = ReadScript(opt.script_path, session.scene());
+  tune::TuneView view(&session, vo);
+  if (!view.Init(&why)) throw RuntimeFailure("tune: " + why);
+  std::printf("beams tune: %s, %d beacons; saves go to %s; view %.1f px/m (1 px = %.2f mm)\n", session.scene().name.c_str(),
+              static_cast<int>(session.scene().beacons.size()), session.save_path().c_str(), view.px_per_m(),
+              1e3 / view.px_per_m());
+  if (opt.headless) {
+    const tune::ReplayResult r = tune::ReplayScript(view, script, opt.script_path, dir, stdout);
+    if (!r.ok) throw RuntimeFailure(r.error);
+    KeepUnsaved(session);
+    return kExitOk;
+  }
+  view.on_message = [](const std::string& m) { std::printf("beams tune: %s\n", m.c_str()); };
+  const bool shown = tune::RunWindow(view, "beams tune - " + session.scene().name, &why);
+  KeepUnsaved(session);
+  if (!shown) throw InputError(why + "; " + kHowHeadless);
+  return kExitOk;
+}
+
+}  // namespace beams::cli
