@@ -1,4 +1,4 @@
-// BM_SimulateTurn and BM_DecodeWindow: the sweep + decoder of issue 2 (target >= 200 000
+// BM_SimulateTurn and BM_DecodeWindow: the sweep + decoder (target >= 200 000
 // turns/s on one core for the default scene with noise on); items are edges, so the
 // report also gives the cost of one edge.
 #include <benchmark/benchmark.h>

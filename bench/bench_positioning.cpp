@@ -1,4 +1,4 @@
-// Speed targets of positioning (issue 3): BM_Total (ToTal, position + reliability +
+// Speed targets of positioning: BM_Total (ToTal, position + reliability +
 // heading, <= 50 ns per call), BM_PoseLeastSquares (4 bearings, consensus + LM + covariance),
 // BM_PrecisionMap (300 x 200 map on one core, <= 20 ms; BM_PrecisionMapExact, and the table
 // building BM_PrecisionEvaluator and BM_CodeVarianceTable of the "exact" model) and

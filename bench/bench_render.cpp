@@ -1,4 +1,4 @@
-// BM_RenderFrame (issue 4 item 8): the default scene at 1280 x 854 with every layer and
+// BM_RenderFrame: the default scene at 1280 x 854 with every layer and
 // the heatmap, drawn by the off-screen path after a first warm-up frame (context, GLEW,
 // shader compilation): actors built from the engine values, rendered by llvmpipe, read
 // back to RGBA. Target <= 300 ms on the 2-core machine. BM_SceneFrame times the engine

@@ -1,6 +1,6 @@
 // BM_TrackMatch: the whole 90 s match of scenes/match.json (901 turns x 4 robots, a shiny
 // border, an IR source): sweeps, decoders, odometry, the three positioning methods and the
-// EKF, on one core. Target (issue 7): <= 1 s per match.
+// EKF, on one core. Target: <= 1 s per match.
 #include <benchmark/benchmark.h>
 
 #include <string>

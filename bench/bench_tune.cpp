@@ -1,4 +1,4 @@
-// BM_TuneDragFrame (issue 6 item 2): from a drag event on a beacon's handle to the updated
+// BM_TuneDragFrame: from a drag event on a beacon's handle to the updated
 // frame at 1024 x 683, heatmap included — the mouse move goes through the interactor and
 // the handle widget, the session moves the beacon, the robots' turns and the (coarse,
 // while dragging) precision map are recomputed, the scene is composed and rendered off

@@ -1,5 +1,5 @@
 #!/bin/sh
-# decodes a ~1 GB capture file (issue 8: limits) and checks that the decoder's peak memory
+# decodes a ~1 GB capture file (engine/scene.h limits) and checks that the decoder's peak memory
 # does not grow with the capture's size: a 0.01 GB and a 1 GB capture of the default scene
 # (beams simulate --edges), decoded to /dev/null (docs/performance.md).
 # usage: bench/time_decode.sh [BUILD_DIR] [TURNS]   (TURNS for the large one, default 1150000, about 1 GB)

@@ -1,6 +1,6 @@
 #!/bin/sh
 # times `beams simulate --summary` over 2 000 000 turns and checks that its peak memory
-# does not grow with the number of turns (issue 2 targets; docs/performance.md).
+# does not grow with the number of turns (docs/performance.md).
 # usage: bench/time_simulate.sh [BUILD_DIR]
 set -eu
 build=${1:-build}

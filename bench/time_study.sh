@@ -1,7 +1,7 @@
 #!/bin/sh
 # times the full `beams study table2` (4 codes x 100 windows x 1000 turns, ideal and
 # experiment-like receivers) on 1 and 2 threads, checks that both give the same numbers and
-# that the peak memory does not grow with the number of turns (issue 5; docs/performance.md).
+# that the peak memory does not grow with the number of turns (docs/performance.md).
 # usage: bench/time_study.sh [BUILD_DIR]
 set -eu
 build=${1:-build}

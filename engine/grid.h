@@ -2,7 +2,7 @@
 // cells a grid has, and the largest grid beams accepts. A map keeps about 25 bytes per
 // cell (value, heading, flag, a sort buffer), so kMaxGridCells = 1e7 bounds one map near
 // 250 MB: 1 mm cells over the 3 m x 2 m EUROBOT table (6e6 cells) fit, a 0.1 mm grid
-// (6e8 cells, 15 GB) is refused up front (issue 8: limits).
+// (6e8 cells, 15 GB) is refused up front (engine/scene.h limits).
 #pragma once
 
 #include <algorithm>

@@ -1,6 +1,6 @@
 // A strict reader over a nlohmann::json object that tracks the JSON path of every field,
 // checks types and ranges, and reports unknown keys with a did-you-mean hint. Errors are
-// thrown as JsonError and turned into one message by the scene loader (DESIGN.md "Errors").
+// thrown as JsonError and turned into one message by the scene loader (docs/design.md "Errors").
 #pragma once
 
 #include <nlohmann/json.hpp>

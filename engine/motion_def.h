@@ -1,4 +1,4 @@
-// The scene's description of motion and of the table's optical nuisances (issue 7; paper
+// The scene's description of motion and of the table's optical nuisances (paper
 // sections III and VII-F): robot trajectories (waypoints with speeds, or segments with
 // linear and yaw rates), wheel odometry with noise and slip, shiny segments that mirror the
 // beacons, ambient IR sources, and how `beams track` runs. Plain value structs with the

@@ -1,4 +1,4 @@
-// Wheel odometry simulated from the true motion (issue 7; paper section I-A: odometry is
+// Wheel odometry simulated from the true motion (paper section I-A: odometry is
 // "very accurate for small offsets" but drifts "due to the integration step, uncertainty
 // about the wheelbase, wheel slippage"). At rate_hz the true increment over one period, in
 // the body frame at its start, is read with a random walk on the distance and on the angle

@@ -1,4 +1,4 @@
-// Beacon placement (paper section V-B; DESIGN.md "Who uses it"): choose where N beacons go
+// Beacon placement (paper section V-B; docs/design.md "Who uses it"): choose where N beacons go
 // inside an allowed region (the EUROBOT supports' band just outside the table, a simple
 // polygon, or a list of candidate spots) to minimise the worst case, the 95th percentile or
 // the mean of the precision map (engine/precision_map.h), under two constraints everywhere

@@ -1,4 +1,4 @@
-// Predicted positioning error over the table (paper sections V-B and VII-F; DESIGN.md
+// Predicted positioning error over the table (paper sections V-B and VII-F; docs/design.md
 // "Positioning"). For each cell centre, the information matrix of the bearings to every
 // usable beacon is summed in closed form (3x3: x, y, heading); a beacon is usable when it
 // is in range (engine/optics.h HalfWindow_rad > 0) and its window does not merge with

@@ -1,6 +1,6 @@
 // Deterministic random numbers. Every trial is seeded from (seed, stream, index) by a
 // hash, never from a shared sequence, so results do not depend on the thread count
-// (DESIGN.md, "Determinism").
+// (docs/design.md, "Determinism").
 #pragma once
 
 #include <cmath>

@@ -104,7 +104,7 @@ BeaconDef ParseBeacon(JsonReader r, int index, int nc) {
   return b;
 }
 
-// a robot's trajectory (issue 7): waypoints or segments, speeds and rates within the
+// a robot's trajectory: waypoints or segments, speeds and rates within the
 // limits of engine/trajectory.h.
 void ParseTrajectory(JsonReader r, const RobotDef& robot, TrajectoryDef* d) {
   const double max_rate_deg = RadToDeg(kMaxYawRate_rad_per_s);

@@ -1,4 +1,4 @@
-// The scene description (DESIGN.md "The model"): table, beacons, sensor, robots, seed.
+// The scene description (docs/design.md "The model"): table, beacons, sensor, robots, seed.
 // Plain value structs with documented defaults, the paper's values (sections IV-B, IV-D,
 // V-A/B, VII); this is the description (like mjModel), never the state of a run.
 // The JSON format is documented field by field in docs/scene-format.md.
@@ -183,7 +183,7 @@ struct SceneDef {
   TrackingDef tracking;                  // `beams track` (engine/track.h)
 };
 
-// the EUROBOT default (DESIGN.md): 3 m x 2 m table, beacons just outside the table at the
+// the EUROBOT default (docs/design.md): 3 m x 2 m table, beacons just outside the table at the
 // two corners of the short side x = 0 and the middle of the short side x = 3, one robot.
 SceneDef DefaultScene();
 

@@ -1,8 +1,8 @@
 // One robot's measurement run: the sweep's edges go through the decoder, and each
 // detection is matched to the beacon whose true window it overlaps, so every turn and
-// beacon gets a status (DESIGN.md data flow: Sweep -> Decoder -> Detection).
+// beacon gets a status (docs/design.md data flow: Sweep -> Decoder -> Detection).
 // Streams turn by turn: memory does not grow with the number of turns. A robot may stand at
-// a given pose or follow its trajectory (issue 7); windows of ghosts, of IR sources and a
+// a given pose or follow its trajectory; windows of ghosts, of IR sources and a
 // beacon's second pass in one turn (the robot turning with the turret) are kept apart.
 #pragma once
 

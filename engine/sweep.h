@@ -1,11 +1,11 @@
-// The sweep of one robot's turret, event-based (DESIGN.md "The engine"; paper sections
+// The sweep of one robot's turret, event-based (docs/design.md "The engine"; paper sections
 // IV-B to IV-D, VI-A, VII-E). Per turn and beacon in range: the true window [phi_R, phi_F]
 // from geometry and optics, moved by natural noise and AGC delays, ANDed with the beacon's
 // OOK emission (its code repeated forever from a random phase, optional clock drift); all
 // beacons are ORed on the one IR channel, the receiver drops bursts it cannot see (AND
 // hypothesis) and gaps it cannot see, jitters edges, and the capture module quantises them
 // to timer ticks. There is no time step: every edge time is computed exactly.
-// Motion (issue 7, section VII-F): the robot may follow its trajectory (engine/trajectory.h);
+// Motion (section VII-F): the robot may follow its trajectory (engine/trajectory.h);
 // each window's instants solve "the turret points at the emitter" for the pose at that very
 // instant, so the robot's yaw rate changes the turret's speed relative to the world. Section
 // III: other robots' footprints block lines of sight (the window is reported occluded), shiny

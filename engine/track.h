@@ -1,4 +1,4 @@
-// Positioning while moving (issue 7; paper section VII-F: "the rotation is responsible for
+// Positioning while moving (paper section VII-F: "the rotation is responsible for
 // the most part of the error", and correcting the angles for the motion "is the task of the
 // positioning algorithm"). Every robot of a scene follows its trajectory; its sweep, decoder
 // (engine/simulate.h) and odometry (engine/odometry.h) run over the match, and three
@@ -110,7 +110,7 @@ struct TrackResult {
   TrackSummary all;                    // every tracked robot together
 };
 
-// what one run may hold (issue 8: limits), refused up front with a message: the odometry
+// what one run may hold (engine/scene.h limits), refused up front with a message: the odometry
 // readings of the tracked robots (duration x rate_hz each, ~64 bytes a reading, kept for
 // the re-referencing), and the per-turn records kept for the output (~2.6 kB a robot-turn
 // with its JSON; keep_turns = false keeps none).

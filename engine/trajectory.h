@@ -1,4 +1,4 @@
-// A robot's motion in continuous time (issue 7; paper section VII-F: "the robot motion has
+// A robot's motion in continuous time (paper section VII-F: "the robot motion has
 // the effect of modifying the real turning speed of the sensor"). A trajectory is a list of
 // closed-form pieces compiled from the scene's waypoints or segments (engine/motion_def.h):
 // straight legs at constant world velocity with a linearly changing heading, turns in

@@ -103,3 +103,9 @@ target_compile_definitions(beams_tune_xvfb_tests PRIVATE BEAMS_SOURCE_DIR="${PRO
 target_link_libraries(beams_tune_xvfb_tests PRIVATE beams::scene X11::X11 GTest::gtest_main nlohmann_json::nlohmann_json beams_warnings)
 add_dependencies(beams_tune_xvfb_tests beams)
 gtest_discover_tests(beams_tune_xvfb_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS xvfb TIMEOUT 180)
+
+# the installed package: examples/onboard built against it, the installed CLI and module.
+add_test(NAME install.OnboardExampleAndCli
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install.OnboardExampleAndCli PROPERTIES TIMEOUT 300
+  ENVIRONMENT_MODIFICATION "DISPLAY=unset:;WAYLAND_DISPLAY=unset:;BEAMS_DRAWING_MODULE=unset:")

@@ -19,7 +19,7 @@ TEST(Grid, TheLimitIsOnTheProductAndSaysWhy) {
   // 0.5 mm: 6000 x 4000 = 2.4e7.
   EXPECT_FALSE(GridFits(3.0, 2.0, 0.0005, &why));
   EXPECT_NE(why.find("6000 x 4000"), std::string::npos) << why;
-  // the 1e6 x 1e6 map of issue 8 (1 km at 1 mm): refused without overflow.
+  // a 1e6 x 1e6 map (1 km at 1 mm): refused without overflow.
   EXPECT_FALSE(GridFits(1000.0, 1000.0, 0.001, &why));
   EXPECT_NE(why.find("1000000 x 1000000"), std::string::npos) << why;
 }

@@ -16,7 +16,7 @@ namespace {
 
 double Deg2(double rad2) { return RadToDeg(RadToDeg(rad2)); }
 
-// acceptance of issue 5: 5 % of the paper's simulated bias, 10 % of its max variance.
+// acceptance (docs/validation.md): 5 % of the paper's simulated bias, 10 % of its max variance.
 constexpr double kBiasTolerance = 0.05;
 constexpr double kVarianceTolerance = 0.10;
 

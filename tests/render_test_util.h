@@ -1,4 +1,4 @@
-// Shared by the rendering suites: DISPLAY is removed before any test runs (issue 4: every
+// Shared by the rendering suites: DISPLAY is removed before any test runs (every
 // rendering test proves there is no X server involved; ctest also unsets it), plus small
 // pixel helpers that read colours out of a frame.
 #pragma once

@@ -1,4 +1,4 @@
-// Determinism (DESIGN.md): the same scene and seed give byte-identical outputs, run twice
+// Determinism (docs/design.md): the same scene and seed give byte-identical outputs, run twice
 // and with 1 or 2 threads, for simulate, study table2, map and render.
 #include <gtest/gtest.h>
 

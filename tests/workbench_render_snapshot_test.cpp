@@ -1,5 +1,5 @@
 // The snapshot metric (workbench/render/snapshot.h). It must catch what VTK 9.1's default
-// vtkRegressionTestImage threshold lets through (issue 4 item 6): a changed digit in a
+// vtkRegressionTestImage threshold lets through: a changed digit in a
 // label, a beacon moved by 5 mm, a changed colour (white turned pink), each rendered for
 // real on the off-screen path, while an unchanged re-render compares equal.
 #include "workbench/render/snapshot.h"

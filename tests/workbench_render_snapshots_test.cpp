@@ -1,4 +1,4 @@
-// The snapshot suite (DESIGN.md "Snapshots"; issue 4 item 6): every scene whose "render"
+// The snapshot suite (docs/design.md "Snapshots"): every scene whose "render"
 // section says "snapshot": true is rendered by the built `beams render` (DISPLAY unset) and
 // compared with snapshots/<scene>.png by the metric of workbench/render/snapshot.h. On a
 // failure the actual image, a diff image and an HTML report are written to

@@ -1,6 +1,6 @@
 // Shared pieces of the `beams` command line: exit codes, the input error that ends a
 // command with exit code 2, scene loading, and atomic output files (a temporary file in
-// the same folder, renamed over the target only when complete; DESIGN.md "Errors").
+// the same folder, renamed over the target only when complete; docs/design.md "Errors").
 #pragma once
 
 #include <CLI/CLI.hpp>

@@ -1,4 +1,4 @@
-// Watch mode (issue 6 item 4): run a command again whenever a file changes, for tuning a
+// Watch mode: run a command again whenever a file changes, for tuning a
 // scene with an editor and an image viewer (`beams render SCENE -o out.png --watch`). The
 // file is polled (size, modification time, inode: editors that save by renaming are seen
 // too); a run that fails with bad input prints its message and the watch goes on;

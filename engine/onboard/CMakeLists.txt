@@ -19,3 +19,17 @@ target_include_directories(beams_onboard
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
   INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
 target_link_libraries(beams_onboard PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:beams_warnings>)
+target_compile_features(beams_onboard PUBLIC cxx_std_20)
+
+# the package: `find_package(beams)` gives beams::onboard (docs/design.md "Using the onboard
+# library"); the headers go to <prefix>/include/beams/onboard/.
+include(CMakePackageConfigHelpers)
+install(TARGETS beams_onboard EXPORT beamsTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES ${BEAMS_ONBOARD_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/beams/onboard)
+set(beams_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/beams)
+install(EXPORT beamsTargets NAMESPACE beams:: DESTINATION ${beams_cmake_dir})
+configure_package_config_file(beamsConfig.cmake.in ${PROJECT_BINARY_DIR}/beamsConfig.cmake
+  INSTALL_DESTINATION ${beams_cmake_dir})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/beamsConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/beamsConfig.cmake ${PROJECT_BINARY_DIR}/beamsConfigVersion.cmake
+  DESTINATION ${beams_cmake_dir})

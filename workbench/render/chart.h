@@ -1,4 +1,4 @@
-// Line charts on the off-screen path (DESIGN.md "Rendering": plots of the statistics study,
+// Line charts on the off-screen path (docs/design.md "Rendering": plots of the statistics study,
 // Figures 14-18 of the paper): curves with axes, units, a legend and theoretical bound
 // lines (e.g. the bound p0 * phi0^2 / 6 of eq. 22 as a horizontal line), rendered by VTK's
 // charts into the same OSMesa context as the scenes, to PNG or to an RGBA frame.

@@ -1,4 +1,4 @@
-// The colour scale of the precision heatmap and its colour bar (issue 4 item 2): viridis
+// The colour scale of the precision heatmap and its colour bar: viridis
 // (perceptually uniform, readable in grey and by colour-blind people), linear or
 // logarithmic between a low and a high value in mm; values beyond are clamped.
 #pragma once

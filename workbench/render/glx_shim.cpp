@@ -1,5 +1,5 @@
 // The five GLX entry points GLEW asks for, answered without an X server (see
-// ../shared/notes/offscreen-rendering.md, items 4-6). Debian's VTK 9.1 calls glewInit(),
+// docs/rendering.md "The off-screen path"). Debian's VTK 9.1 calls glewInit(),
 // whose GLX build loads GL functions through glXGetProcAddressARB and then insists on a
 // current GLX display. These definitions, exported from the program (-rdynamic) and so
 // found before libGLX's, send the look-ups to OSMesa and give harmless answers to the

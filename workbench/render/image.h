@@ -1,4 +1,4 @@
-// An RGBA frame in memory and its PNG form (DESIGN.md "Rendering", "Snapshots"): what the
+// An RGBA frame in memory and its PNG form (docs/design.md "Rendering", "Snapshots"): what the
 // off-screen renderer hands back, what snapshot tests compare and what files hold. PNGs are
 // written by libpng with fixed settings (no time stamp, no gamma chunk), so the same pixels
 // always give the same bytes.

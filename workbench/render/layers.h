@@ -1,4 +1,4 @@
-// The layers of a scene image (DESIGN.md "Rendering"; issue 4 item 2), each switchable:
+// The layers of a scene image (docs/design.md "Rendering"), each switchable:
 // table (EUROBOT proportions, border, grid, metric scale), beacons (ID, code, colour),
 // robots (footprint, heading), the turret's field-of-view cone, each beacon's angular
 // window wedge, bearing rays (true vs measured, rejected shown as such), error ellipses

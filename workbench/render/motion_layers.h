@@ -1,4 +1,4 @@
-// The motion layers of a scene image (issue 7 item 6): every robot's true trajectory and the
+// The motion layers of a scene image: every robot's true trajectory and the
 // estimated ones of the three positioning methods (engine/track.h) up to the frame's
 // instant, the occlusion shadows the robots' footprints cast, and the light paths of the
 // ghost beacons a shiny segment shows (engine/sweep.h). The data is engine values

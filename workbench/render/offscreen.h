@@ -1,4 +1,4 @@
-// The one render path (DESIGN.md "Rendering"; ../shared/notes/offscreen-rendering.md):
+// The one render path (docs/design.md "Rendering"; docs/rendering.md "The off-screen path"):
 // VTK 9.1 draws through a vtkGenericOpenGLRenderWindow into an OSMesa context (llvmpipe,
 // core profile 3.2) that this class creates and makes current, with no X server. Scenes,
 // charts, snapshot tests and the interactive window all take their frames from here, as

@@ -1,4 +1,4 @@
-// What one scene image shows, as engine values (DESIGN.md "Rendering": the scene layer
+// What one scene image shows, as engine values (docs/design.md "Rendering": the scene layer
 // has no physics of its own). BuildSceneFrame runs the engine: RobotRun turns per robot
 // (sweep + decoder, engine/simulate.h), a pose estimate per turn from its accepted bearings
 // (the Monte Carlo scatter, engine/pose.h), the predicted k-sigma error ellipse at the true

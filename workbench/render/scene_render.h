@@ -1,4 +1,4 @@
-// A scene image (DESIGN.md "Rendering"; issue 4 items 2, 7): the layers of layers.h drawn
+// A scene image (docs/design.md "Rendering"): the layers of layers.h drawn
 // from a SceneFrame (engine values) by VTK on the off-screen path. The table is a world
 // view under a parallel camera (1 VTK unit = 1 m, z orders the layers), so a later
 // interactive window can pick and drag in table coordinates; a side panel holds the legend,

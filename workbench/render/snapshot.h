@@ -1,4 +1,4 @@
-// Snapshot comparison (DESIGN.md "Snapshots"; issue 4 item 6). VTK 9.1's default
+// Snapshot comparison (docs/design.md "Snapshots"). VTK 9.1's default
 // vtkRegressionTestImage threshold lets a changed label digit or a white sphere turned pink
 // pass with error 0, so this metric is strict and simple: a pixel differs when any channel
 // differs by more than `channel_threshold`, and two images differ when more than

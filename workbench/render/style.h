@@ -1,4 +1,4 @@
-// The look of every figure (DESIGN.md "Rendering"; issue 4 item 7): one font (VTK's
+// The look of every figure (docs/design.md "Rendering"): one font (VTK's
 // embedded Arial, so no system font can change a pixel), fixed sizes in pixels, the ink
 // and background colours, shared by the scene layers and the charts.
 #pragma once

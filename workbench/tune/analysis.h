@@ -1,4 +1,4 @@
-// What `beams tune` shows about the scene being edited (issue 6 items 1-2): the frame of
+// What `beams tune` shows about the scene being edited: the frame of
 // the scene layer (workbench/render/scene_frame.h: turns, rays, ellipses, heatmap) kept up
 // to date incrementally — the robots' turns are simulated again only when a beacon, a
 // robot or the optics changed, the precision map (engine/precision_map.h) only when the

@@ -1,4 +1,4 @@
-// `beams tune SCENE --headless --script FILE` (issue 6 item 3; docs/workbench.md
+// `beams tune SCENE --headless --script FILE` (docs/workbench.md
 // "Script"): each script line becomes the mouse and key events a person would make —
 // press on the beacon's handle, move, release; select, type, Return — fed to the view's
 // interactor (workbench/tune/tune_view.h), so the same widgets and callbacks run as in

@@ -1,4 +1,4 @@
-// Saving a tuned scene in the same format (issue 6 item 1, "save"): the scene file as it
+// Saving a tuned scene in the same format (docs/workbench.md "Saving, and no lost work"): the scene file as it
 // was loaded is patched in place, so only the numbers `beams tune` changed are rewritten
 // and everything else — key order, layout, comments (scene files may hold // and /* */
 // comments) — stays byte for byte. If the text cannot be patched (it is not plain enough

@@ -1,4 +1,4 @@
-// The headless script of `beams tune` (issue 6 item 3; docs/workbench.md "Script"): one
+// The headless script of `beams tune` (docs/workbench.md "Script"): one
 // interaction per line — drags of beacons and robots, slider moves, typed values, keys,
 // snapshots — replayed through the same interactor and widgets as the window. This file
 // only reads the text (no VTK, no SDL: the fuzz build links it with the engine alone);

@@ -1,7 +1,7 @@
-// The desktop window of `beams tune` (issue 6 item 1; DESIGN.md "Rendering"): an SDL2
+// The desktop window of `beams tune` (docs/design.md "Rendering"): an SDL2
 // window (Debian libsdl2) that only shows the RGBA frames drawn off-screen by the view
 // and hands mouse and keys to it. It never creates a GL context: the off-screen OSMesa
-// path and its process-wide GLX shim (../shared/notes/offscreen-rendering.md) must not
+// path and its process-wide GLX shim (docs/rendering.md "The off-screen path") must not
 // meet VTK's X render window, so frames reach the screen through SDL's plain window
 // surface (X11 shared memory), not OpenGL.
 #pragma once

@@ -1,4 +1,4 @@
-// The interaction model of `beams tune` (issue 6 item 1): the scene being edited, the
+// The interaction model of `beams tune`: the scene being edited, the
 // selected beacon, an undo/redo stack of edit groups, the dirty flag, and every edit a
 // person can make — move a beacon (kept inside the allowed region of the placement
 // section, engine/placement.h), move and turn a robot (kept on the table), change a

@@ -1,4 +1,4 @@
-// The interactive view of `beams tune` (issue 6; DESIGN.md "Rendering": the interactive
+// The interactive view of `beams tune` (docs/design.md "Rendering": the interactive
 // workbench is Qt-free). It draws the scene with the one off-screen render path
 // (workbench/render/scene_render.h) and adds, on top, VTK widgets on a
 // vtkGenericRenderWindowInteractor: a handle per beacon and per robot (position, heading
