@@ -312,7 +312,7 @@ std::vector<CandidateCode> EnumerateCodes(const CodeRules& rules, double omega) 
   return out;
 }
 
-DesignResult DesignFamilies(int beacons, const CodeRules& rules, double omega) {
+DesignResult DesignFamilies(int beacons, const CodeRules& rules, double omega, const ProgressFn& progress) {
   DesignResult result;
   result.beacons = beacons;
   std::string why;
@@ -335,7 +335,14 @@ DesignResult DesignFamilies(int beacons, const CodeRules& rules, double omega) {
   for (const CandidateCode& c : codes) max_bits = std::max(max_bits, 4 * static_cast<int>(c.code.bits.size()) + 8);
   if (rules.max_window_bits > 0) max_bits = std::min(max_bits, rules.max_window_bits);
   int best_bits = max_bits + 1;
+  // progress: the pairs among the codes of the levels searched (the pair tests dominate).
+  auto pairs = [](size_t n) { return static_cast<int64_t>(n) * static_cast<int64_t>(n - (n > 0)) / 2; };
   for (size_t begin = 0, end = 0; begin < codes.size(); begin = end) {
+    if (progress && !progress(pairs(begin), pairs(codes.size()))) {
+      result.stopped = true;
+      result.ok = true;
+      return result;
+    }
     const double level = codes[begin].bound_rad2;
     bool useful = false;
     for (end = begin; end < codes.size() && SameBound(codes[end].bound_rad2, level); ++end)

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "engine/code.h"
+#include "engine/progress.h"
 
 namespace beams {
 
@@ -90,10 +91,13 @@ struct DesignResult {
   bool paper_optimal = false;        // no family is better in one criterion and no worse in the other
   std::vector<FamilyDesign> better;  // front families that dominate the paper's
   int64_t paper_rivals = 0;          // other families with the paper's bound and bits (0: unique)
+  bool stopped = false;              // the progress callback asked to stop: the front is partial
 };
 
 // the exhaustive front for families of `beacons` codes whose primitive length is at most
-// rules.max_length_bits.
-DesignResult DesignFamilies(int beacons, const CodeRules& rules, double omega_rad_per_s);
+// rules.max_length_bits. `progress` (engine/progress.h) counts the pairs among the candidate
+// codes of the bound levels searched (the pair tests are most of the work); when it returns false the search ends with the front so far
+// (the levels of larger bounds and the paper's comparison are skipped).
+DesignResult DesignFamilies(int beacons, const CodeRules& rules, double omega_rad_per_s, const ProgressFn& progress = {});
 
 }  // namespace beams

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 
 #include "engine/code.h"
 #include "engine/optics.h"
@@ -236,6 +237,7 @@ struct Search {
   const PlacementDef& def;
   const std::vector<Eigen::Vector2d>& candidates;
   Scorer& scorer;
+  std::function<bool()> keep_going;  // false: stop where the search is (x and score agree)
 
   // coordinate descent over the candidates, from `x` (score `*score`).
   void Descend(std::vector<Eigen::Vector2d>* x, double* score, int max_sweeps) {
@@ -245,6 +247,10 @@ struct Search {
         const Eigen::Vector2d keep = (*x)[b];
         Eigen::Vector2d best = keep;
         for (const Eigen::Vector2d& c : candidates) {
+          if (!keep_going()) {
+            (*x)[b] = best;
+            return;
+          }
           if (Occupied(*x, c, b)) continue;
           (*x)[b] = c;
           const double s = scorer.Score(*x);
@@ -269,6 +275,7 @@ struct Search {
         improved = false;
         for (size_t b = 0; b < x->size(); ++b) {
           for (int dir = 0; dir < 4; ++dir) {
+            if (!keep_going()) return;
             const Eigen::Vector2d keep = (*x)[b];
             Eigen::Vector2d moved;
             if (!Move(keep, dir, step, &moved) || Occupied(*x, moved, b)) continue;
@@ -520,7 +527,7 @@ PlacementScore ScorePlacement(const SceneDef& scene, const std::vector<Eigen::Ve
   return score;
 }
 
-PlacementResult OptimizePlacement(const SceneDef& scene, const PlacementOptions& options) {
+PlacementResult OptimizePlacement(const SceneDef& scene, const PlacementOptions& options, const ProgressFn& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   PlacementResult r;
   std::string why;
@@ -575,7 +582,14 @@ PlacementResult OptimizePlacement(const SceneDef& scene, const PlacementOptions&
   work = WithBeacons(work, start);
 
   Scorer scorer(work, options.objective, options.search_grid_m, options.collision_margin_rad);
-  Search search{work, work.placement, candidates, scorer};
+  // progress: the starts searched so far, of starts_total.
+  int64_t starts_done = 0, starts_total = 1;
+  bool stopped = false;
+  auto keep_going = [&] {
+    stopped = stopped || (progress && !progress(starts_done, starts_total));
+    return !stopped;
+  };
+  Search search{work, work.placement, candidates, scorer, keep_going};
   // starts: the scene's placement when it is inside the region, then spreads of the
   // candidates rotated by a fraction of their spacing.
   std::vector<std::vector<Eigen::Vector2d>> starts;
@@ -596,8 +610,10 @@ PlacementResult OptimizePlacement(const SceneDef& scene, const PlacementOptions&
   std::vector<std::pair<double, std::vector<Eigen::Vector2d>>> found;
   double combinations = 1.0;
   for (int k = 0; k < n; ++k) combinations *= static_cast<double>(nc - static_cast<size_t>(k)) / (k + 1);
+  starts_total = static_cast<int64_t>(starts.size());
   if (scene.placement.region == PlacementRegion::kCandidates && combinations <= kExhaustiveCombinations) {
     starts.clear();
+    starts_total = 1;
     std::vector<size_t> idx(static_cast<size_t>(n));
     for (size_t k = 0; k < idx.size(); ++k) idx[k] = k;
     while (true) {
@@ -613,11 +629,14 @@ PlacementResult OptimizePlacement(const SceneDef& scene, const PlacementOptions&
     }
   }
   for (std::vector<Eigen::Vector2d> x : starts) {
+    if (!keep_going()) break;
     double score = scorer.Score(x);
     search.Descend(&x, &score, options.max_sweeps);
     search.Polish(&x, &score, 0.5 * options.candidate_step_m);
     found.emplace_back(score, x);
+    ++starts_done;
   }
+  if (progress && !stopped) progress(starts_total, starts_total);
   std::stable_sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
 
   std::vector<Eigen::Vector2d> original;
@@ -641,6 +660,7 @@ PlacementResult OptimizePlacement(const SceneDef& scene, const PlacementOptions&
     break;
   }
   r.evaluations = scorer.evaluations();
+  r.stopped = stopped;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!r.best.feasible) {
     r.status = PlacementStatus::kNoFeasible;

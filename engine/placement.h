@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "engine/precision_map.h"
+#include "engine/progress.h"
 #include "engine/scene.h"
 
 namespace beams {
@@ -80,10 +81,13 @@ struct PlacementResult {
   PlacementScore best;
   int evaluations = 0;                    // maps computed during the search
   double seconds = 0.0;
+  bool stopped = false;                   // the progress callback asked to stop: best is the best so far
 };
 
 // optimise the placement of the scene's beacons under scene.placement's region.
-PlacementResult OptimizePlacement(const SceneDef& scene, const PlacementOptions& options);
+// `progress` (engine/progress.h) counts the starting placements searched; when it returns
+// false the search stops and the result is the best placement found so far.
+PlacementResult OptimizePlacement(const SceneDef& scene, const PlacementOptions& options, const ProgressFn& progress = {});
 
 // the scene with its beacons moved to `beacons_m` (codes and powers kept, new beacons
 // get the next free code of the family).

@@ -159,7 +159,7 @@ WindowStudy RunStudyWindow(const SensorDef& sensor, const Code& code, double win
 }
 
 StudyResult RunStudy(const SensorDef& sensor, const Code& code, const std::vector<double>& windows_rad,
-                     const StudyOptions& options, const std::function<void(int)>& progress) {
+                     const StudyOptions& options, const ProgressFn& progress) {
   StudyResult result;
   result.code = code;
   std::string why;
@@ -177,13 +177,14 @@ StudyResult RunStudy(const SensorDef& sensor, const Code& code, const std::vecto
   // workers take the next window index; each window writes only its own slot.
   std::atomic<size_t> next{0};
   std::mutex progress_mutex;
-  int finished = 0;
+  int64_t finished = 0;
+  std::atomic<bool> stop{false};
   auto work = [&] {
-    for (size_t i = next++; i < windows_rad.size(); i = next++) {
+    for (size_t i = next++; i < windows_rad.size() && !stop.load(); i = next++) {
       result.windows[i] = RunStudyWindow(sensor, code, windows_rad[i], static_cast<int>(i), options);
       if (progress) {
         std::lock_guard<std::mutex> lock(progress_mutex);
-        progress(++finished);
+        if (!progress(++finished, static_cast<int64_t>(windows_rad.size()))) stop.store(true);
       }
     }
   };
@@ -192,6 +193,7 @@ StudyResult RunStudy(const SensorDef& sensor, const Code& code, const std::vecto
   for (size_t t = 1; t < threads; ++t) pool.emplace_back(work);
   work();
   for (std::thread& t : pool) t.join();
+  result.stopped = stop.load();
   result.ok = true;
   return result;
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "engine/code.h"
+#include "engine/progress.h"
 #include "engine/scene.h"
 #include "engine/statistics.h"
 
@@ -53,6 +54,7 @@ struct StudyResult {
   std::string message;  // why not ok
   Code code;
   std::vector<WindowStudy> windows;  // in the order of the requested windows
+  bool stopped = false;              // the progress callback asked to stop: some windows were not run
 };
 
 // the sensor of the ideal receiver of section VII-C: natural noise, edge jitter, AGC, AND
@@ -79,10 +81,11 @@ uint64_t StudyWindowSeed(uint64_t seed, const Code& code, int index);
 WindowStudy RunStudyWindow(const SensorDef& sensor, const Code& code, double window_rad, int index,
                            const StudyOptions& options);
 
-// every window, in parallel over options.threads; `progress` (optional) is called after each
-// finished window with the number finished so far, one call at a time.
+// every window, in parallel over options.threads; `progress` (optional, engine/progress.h)
+// is called after each finished window; when it returns false the windows not started yet
+// are skipped (result.stopped, their turns 0).
 StudyResult RunStudy(const SensorDef& sensor, const Code& code, const std::vector<double>& windows_rad,
-                     const StudyOptions& options, const std::function<void(int)>& progress = {});
+                     const StudyOptions& options, const ProgressFn& progress = {});
 
 // `count` windows evenly spaced from the window of `min_power_w` to that of `max_power_w`
 // at `distance_m` (the paper's protocol: 100 powers in 4-150 mW at 1 m, chosen for an

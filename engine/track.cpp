@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <cstdio>
 
 #include "engine/odometry.h"
@@ -80,15 +81,20 @@ class RobotTracker {
     summary_.slips = odometry_.slips();
   }
 
-  void Run(std::vector<TrackTurn>* out, bool keep) {
+  // false when `go` stopped the run (the turns stepped until then are all consumed).
+  bool Run(std::vector<TrackTurn>* out, bool keep, const std::function<bool(int)>& go) {
     std::vector<TurnRecord> done;
-    for (int k = 0; k < turns_; ++k) {
+    bool stopped = false;
+    for (int k = 0; k < turns_ && !stopped; ++k) {
+      stopped = !go(k);
+      if (stopped) break;
       run_.Step(&done);
       for (const TurnRecord& rec : done) Consume(rec, out, keep);
       done.clear();
     }
     run_.Finish(&done);
     for (const TurnRecord& rec : done) Consume(rec, out, keep);
+    return !stopped;
   }
 
   TrackSummary Summary() const {
@@ -523,7 +529,7 @@ bool TrackOptions::Validate(std::string* why) const {
   return true;
 }
 
-TrackResult Track(const SceneDef& scene, const TrackOptions& options) {
+TrackResult Track(const SceneDef& scene, const TrackOptions& options, const ProgressFn& progress) {
   TrackResult result;
   std::string why;
   if (!options.Validate(&why)) {
@@ -574,13 +580,18 @@ TrackResult Track(const SceneDef& scene, const TrackOptions& options) {
   result.duration_s = std::max(duration, turn_s);
 
   std::vector<SummarySums> sums;
-  for (size_t r = 0; r < scene.robots.size(); ++r) {
+  const int64_t total = static_cast<int64_t>(tracked) * result.turns_per_robot;
+  int64_t before = 0;  // robot-turns of the robots already tracked
+  for (size_t r = 0; r < scene.robots.size() && !result.stopped; ++r) {
     if (options.robot >= 0 && static_cast<int>(r) != options.robot) continue;
     RobotTracker tracker(scene, static_cast<int>(r), result.duration_s, result.turns_per_robot);
-    tracker.Run(&result.turns, options.keep_turns);
+    result.stopped = !tracker.Run(&result.turns, options.keep_turns,
+                                  [&](int k) { return !progress || progress(before + k, total); });
     result.robots.push_back(tracker.Summary());
     sums.push_back(tracker.sums());
+    before += result.turns_per_robot;
   }
+  if (progress && !result.stopped) progress(total, total);
   result.all = Merge(result.robots, sums);
   result.ok = true;
   result.message = "ok";

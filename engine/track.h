@@ -20,6 +20,7 @@
 
 #include "engine/ekf.h"
 #include "engine/pose.h"
+#include "engine/progress.h"
 #include "engine/scene.h"
 
 namespace beams {
@@ -108,6 +109,7 @@ struct TrackResult {
   std::vector<TrackTurn> turns;        // robot-major, then turn order (keep_turns)
   std::vector<TrackSummary> robots;    // one per tracked robot
   TrackSummary all;                    // every tracked robot together
+  bool stopped = false;                // the progress callback asked to stop: summaries cover the turns run
 };
 
 // what one run may hold (issue 8: limits), refused up front with a message: the odometry
@@ -117,7 +119,9 @@ struct TrackResult {
 inline constexpr double kMaxOdometryReadings = 1e7;
 inline constexpr double kMaxKeptTrackTurns = 2e5;
 
-TrackResult Track(const SceneDef& scene, const TrackOptions& options = {});
+// `progress` (engine/progress.h) counts robot-turns; when it returns false the run stops
+// there and the summaries cover the turns run so far.
+TrackResult Track(const SceneDef& scene, const TrackOptions& options = {}, const ProgressFn& progress = {});
 
 // the instant a turn's estimates refer to: the middle of the turn.
 inline double TrackInstant_s(double turn_start_s, const SensorDef& sensor) { return turn_start_s + 0.5 * sensor.turn_s(); }

@@ -33,8 +33,10 @@ gtest_discover_tests(beams_engine_tests DISCOVERY_TIMEOUT 60)
 add_executable(beams_cli_tests
   workbench_cli_test.cpp
   workbench_determinism_test.cpp
+  workbench_exit_codes_test.cpp
   workbench_interrupt_test.cpp
   workbench_positioning_cli_test.cpp
+  workbench_progress_test.cpp
   workbench_study_cli_test.cpp
   workbench_track_cli_test.cpp
 )

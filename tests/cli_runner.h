@@ -45,22 +45,51 @@ inline std::string Quote(const std::string& arg) {
   return q + "'";
 }
 
-// run `beams ARGS...` with stdin from /dev/null; `env` is prepended (e.g. "LP_NUM_THREADS=1").
-inline CliResult RunBeams(const std::vector<std::string>& args, const std::string& env = "") {
+// how RunBeamsWith runs the program.
+struct RunSpec {
+  std::string env;         // prepended with env(1), e.g. "LP_NUM_THREADS=1"
+  std::string stdout_to;   // a file or device for stdout instead of capturing it ("/dev/full")
+  double interrupt_after_s = 0.0;  // > 0: SIGINT after this long (Ctrl-C)
+};
+
+// run `beams ARGS...` with stdin from /dev/null.
+inline CliResult RunBeamsWith(const std::vector<std::string>& args, const RunSpec& spec) {
   static int counter = 0;
   const std::string base = std::filesystem::temp_directory_path() / ("beams-cli-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-  std::string cmd = env.empty() ? "" : "env " + env + " ";
+  std::string cmd = spec.env.empty() ? "" : "env " + spec.env + " ";
   cmd += Quote(BEAMS_EXE);
   for (const std::string& a : args) cmd += " " + Quote(a);
-  cmd += " < /dev/null > " + Quote(base + ".out") + " 2> " + Quote(base + ".err");
+  cmd += " < /dev/null > " + Quote(spec.stdout_to.empty() ? base + ".out" : spec.stdout_to) + " 2> " + Quote(base + ".err");
+  if (spec.interrupt_after_s > 0.0)
+    cmd = "sh -c " + Quote(cmd + " & pid=$!; sleep " + std::to_string(spec.interrupt_after_s) +
+                           "; kill -INT $pid; wait $pid; echo $? > " + Quote(base + ".rc"));
   const int status = std::system(cmd.c_str());
   CliResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (spec.interrupt_after_s > 0.0) r.exit_code = std::atoi(ReadText(base + ".rc").c_str());
   r.out = ReadText(base + ".out");
   r.err = ReadText(base + ".err");
-  std::remove((base + ".out").c_str());
-  std::remove((base + ".err").c_str());
+  for (const char* ext : {".out", ".err", ".rc"}) std::remove((base + ext).c_str());
   return r;
+}
+
+inline RunSpec StdoutTo(const std::string& path, const std::string& env = "") {
+  RunSpec spec;
+  spec.env = env;
+  spec.stdout_to = path;
+  return spec;
+}
+inline RunSpec InterruptAfter(double seconds) {
+  RunSpec spec;
+  spec.interrupt_after_s = seconds;
+  return spec;
+}
+
+// run `beams ARGS...` with stdin from /dev/null; `env` is prepended (e.g. "LP_NUM_THREADS=1").
+inline CliResult RunBeams(const std::vector<std::string>& args, const std::string& env = "") {
+  RunSpec spec;
+  spec.env = env;
+  return RunBeamsWith(args, spec);
 }
 
 // the lines of a text.

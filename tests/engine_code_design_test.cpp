@@ -155,6 +155,26 @@ TEST(CodeDesign, PaperFamilyOfFiveIsTheUniqueOptimum) {
   }
 }
 
+TEST(CodeDesign, ProgressCountsPairsAndCanStopTheSearch) {
+  int64_t last = -1, total = 0;
+  const DesignResult full = DesignFamilies(5, Rules(12), kOmega, [&](int64_t done, int64_t t) {
+    EXPECT_GE(done, last);
+    last = done;
+    total = t;
+    return true;
+  });
+  ASSERT_TRUE(full.ok);
+  EXPECT_FALSE(full.stopped);
+  // the pairs among all candidates.
+  EXPECT_EQ(total, full.candidates * (full.candidates - 1) / 2);
+  // stopped at once: nothing searched, nothing compared.
+  const DesignResult none = DesignFamilies(5, Rules(12), kOmega, [](int64_t, int64_t) { return false; });
+  ASSERT_TRUE(none.ok);
+  EXPECT_TRUE(none.stopped);
+  EXPECT_TRUE(none.front.empty());
+  EXPECT_FALSE(none.paper_considered);
+}
+
 TEST(CodeDesign, ParetoFrontMatchesBruteForceOverPairs) {
   const CodeRules rules = Rules(9);
   const std::vector<CandidateCode> all = EnumerateCodes(rules, kOmega);

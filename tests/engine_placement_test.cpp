@@ -107,6 +107,32 @@ TEST(Placement, OptimiserNeverWorseAndFeasible) {
   }
 }
 
+TEST(Placement, ProgressCountsStartsAndCanStopTheSearch) {
+  SceneDef s = DefaultScene();
+  PlacementOptions o;
+  o.search_grid_m = 0.1;
+  o.final_grid_m = 0.05;
+  int64_t last_done = -1, last_total = -1;
+  const PlacementResult full = OptimizePlacement(s, o, [&](int64_t done, int64_t total) {
+    EXPECT_GE(done, last_done);
+    last_done = done;
+    last_total = total;
+    return true;
+  });
+  ASSERT_EQ(full.status, PlacementStatus::kOk) << full.message;
+  EXPECT_FALSE(full.stopped);
+  // the scene's own placement plus o.starts spreads, all searched.
+  EXPECT_EQ(last_total, o.starts + 1);
+  EXPECT_EQ(last_done, last_total);
+  // stopped during the second start: fewer maps, the best so far, never worse than the start.
+  const PlacementResult part = OptimizePlacement(s, o, [](int64_t done, int64_t) { return done < 1; });
+  ASSERT_EQ(part.status, PlacementStatus::kOk) << part.message;
+  EXPECT_TRUE(part.stopped);
+  EXPECT_LT(part.evaluations, full.evaluations);
+  EXPECT_LE(part.best.objective_mm, part.start.objective_mm);
+  EXPECT_GE(part.best.objective_mm, full.best.objective_mm);
+}
+
 TEST(Placement, CollisionMarginKeepsPairsApart) {
   // on the EUROBOT band the p95 optimum hugs the collision limit (docs/positioning.md: 0.003
   // deg of margin); with a 1 deg margin asked for, every pair keeps at least 1 deg anywhere.

@@ -144,13 +144,28 @@ TEST(Study, ProgressIsReportedOncePerWindow) {
   o.turns = 5;
   int calls = 0, last = 0;
   const StudyResult r = RunStudy(IdealSensor(SensorDef{}), *NamedCode("C5"), PaperWindows_rad(SensorDef{}, 9), o,
-                                 [&](int done) {
+                                 [&](int64_t done, int64_t total) {
                                    ++calls;
-                                   last = done;
+                                   last = static_cast<int>(done);
+                                   EXPECT_EQ(total, 9);
+                                   return true;
                                  });
   ASSERT_TRUE(r.ok);
+  EXPECT_FALSE(r.stopped);
   EXPECT_EQ(calls, 9);
   EXPECT_EQ(last, 9);
+}
+
+TEST(Study, ProgressCanStopTheStudy) {
+  StudyOptions o;
+  o.turns = 5;
+  o.threads = 1;
+  const StudyResult r = RunStudy(IdealSensor(SensorDef{}), *NamedCode("C5"), PaperWindows_rad(SensorDef{}, 9), o,
+                                 [](int64_t done, int64_t) { return done < 3; });
+  ASSERT_TRUE(r.ok);
+  EXPECT_TRUE(r.stopped);
+  // one worker: the third window asks to stop, the six after it never run.
+  for (size_t i = 0; i < r.windows.size(); ++i) EXPECT_EQ(r.windows[i].turns, i < 3 ? 5 : 0) << "window " << i;
 }
 
 TEST(Study, BadOptionsAreRefused) {

@@ -58,6 +58,26 @@ TEST(Track, StandingRobotEveryMethodWithinMillimetres) {
   }
 }
 
+TEST(Track, ProgressCountsTurnsAndCanStopTheRun) {
+  const SceneDef s = FourBeacons();
+  int64_t last = 0, total = 0;
+  const TrackResult full = Track(s, {}, [&](int64_t done, int64_t t) {
+    last = done;
+    total = t;
+    return true;
+  });
+  ASSERT_TRUE(full.ok);
+  EXPECT_FALSE(full.stopped);
+  EXPECT_EQ(total, full.turns_per_robot);
+  EXPECT_EQ(last, total);
+  // stopped before turn 10: ten turns run, and the summary counts exactly those.
+  const TrackResult part = Track(s, {}, [](int64_t done, int64_t) { return done < 10; });
+  ASSERT_TRUE(part.ok);
+  EXPECT_TRUE(part.stopped);
+  EXPECT_EQ(part.all.turns, 10);
+  EXPECT_EQ(part.turns.size(), 10u);
+}
+
 TEST(Track, TurningInPlaceRawErrsByTheRotationAndCompensationRemovesIt) {
   // 90 deg/s in place: over one turn (0.1 s) the heading changes by 9 deg, so the raw
   // bearings disagree by up to that much; re-referenced with exact odometry they agree.

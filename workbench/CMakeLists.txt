@@ -16,6 +16,7 @@ add_library(beams_cli STATIC
   cmd_track.cpp
   cmd_triangulate.cpp
   cmd_tune.cpp
+  progress.cpp
   watch.cpp
 )
 add_library(beams::cli ALIAS beams_cli)

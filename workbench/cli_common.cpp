@@ -29,6 +29,8 @@ std::array<std::array<char, kPathMax>, kTempSlots> g_temp_paths{};
 std::array<std::atomic<bool>, kTempSlots> g_temp_used{};
 std::array<char, 512> g_progress{};
 std::atomic<size_t> g_progress_length{0};
+std::atomic<int> g_catching{0};
+std::atomic<bool> g_interrupted{false};
 
 int RegisterTemp(const std::string& path) {
   if (path.size() + 1 > kPathMax) return -1;
@@ -56,6 +58,11 @@ void WriteAll(const char* text, size_t length) {
 }
 
 extern "C" void OnInterrupt(int) {
+  if (g_catching.load() > 0 && !g_interrupted.exchange(true)) {
+    static const char kStopping[] = "\nbeams: interrupted; stopping with what is done so far (Ctrl-C again stops at once)\n";
+    WriteAll(kStopping, sizeof kStopping - 1);
+    return;
+  }
   for (size_t i = 0; i < kTempSlots; ++i)
     if (g_temp_used[i].load()) ::unlink(g_temp_paths[i].data());
   static const char kHead[] = "\nbeams: interrupted; no partial output file was left";
@@ -77,6 +84,40 @@ void InstallInterruptHandler() {
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+}
+
+CatchInterrupt::CatchInterrupt() { g_catching.fetch_add(1); }
+CatchInterrupt::~CatchInterrupt() { g_catching.fetch_sub(1); }
+bool Interrupted() { return g_interrupted.load(std::memory_order_relaxed); }
+
+int ReportInterrupted(const std::string& done) {
+  std::fprintf(stderr, "beams: interrupted; no partial output file was left; %s\n", done.c_str());
+  return kExitInterrupted;
+}
+
+namespace {
+
+std::atomic<bool> g_stdout_reported{false};
+
+std::string StdoutFailure(int err) {
+  g_stdout_reported.store(true);
+  return std::string("standard output: write failed (") + std::strerror(err) + "); the output is incomplete";
+}
+
+}  // namespace
+
+void WriteStdout(std::string_view text) {
+  if (text.empty()) return;
+  errno = 0;
+  if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size() || std::fflush(stdout) != 0 || std::ferror(stdout))
+    throw RuntimeFailure(StdoutFailure(errno ? errno : EIO));
+}
+
+bool FlushStdout(std::string* why) {
+  errno = 0;
+  if ((std::fflush(stdout) == 0 && !std::ferror(stdout)) || g_stdout_reported.load()) return true;
+  *why = StdoutFailure(errno ? errno : EIO);
+  return false;
 }
 
 void SetProgress(const std::string& line) {

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "engine/scene.h"
 
@@ -77,6 +78,26 @@ inline constexpr int kExitInterrupted = 130;
 void InstallInterruptHandler();
 // what a long command has done so far, printed if it is interrupted (copied, truncated).
 void SetProgress(const std::string& line);
+
+// a command that can stop cleanly holds a CatchInterrupt while it works: the first Ctrl-C
+// then only sets Interrupted(), the command prints what it has done so far (its partial
+// summary) and ends with ReportInterrupted; a second Ctrl-C exits at once as above.
+class CatchInterrupt {
+ public:
+  CatchInterrupt();
+  ~CatchInterrupt();
+  CatchInterrupt(const CatchInterrupt&) = delete;
+  CatchInterrupt& operator=(const CatchInterrupt&) = delete;
+};
+bool Interrupted();
+// "beams: interrupted; no partial output file was left; <done>" on stderr; returns 130.
+int ReportInterrupted(const std::string& done);
+
+// text to stdout, checked: a write that fails (a full disk: `> /dev/full`) throws
+// RuntimeFailure, so a long command stops at the first lost byte.
+void WriteStdout(std::string_view text);
+// the end of every command (main): stdout flushed; false and *why if any of it was lost.
+bool FlushStdout(std::string* why);
 
 // %g-like formatting with a fixed number of significant digits.
 std::string Num(double v, int digits = 6);

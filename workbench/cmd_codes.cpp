@@ -14,6 +14,7 @@
 #include "engine/units.h"
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
+#include "workbench/progress.h"
 
 namespace beams::cli {
 
@@ -105,7 +106,13 @@ int RunDesign(const DesignOptions& opt) {
   CodeRules rules = MakeRules(opt.rules, scene.sensor, length);
   rules.max_window_bits = opt.max_window;
   const double omega = scene.sensor.omega_rad_per_s();
-  const DesignResult r = DesignFamilies(opt.beacons, rules, omega);
+  CatchInterrupt catching;
+  Progress progress("beams codes design", 0, "code pairs");
+  const DesignResult r = DesignFamilies(opt.beacons, rules, omega, [&](int64_t done, int64_t total) {
+    progress.SetTotal(total);
+    progress.Set(done);
+    return !Interrupted();
+  });
   if (!r.ok) throw InputError(r.message);
   const double bit_deg = RadToDeg(omega * scene.sensor.bit_s);
   const double smallest = SmallestWindowBits(scene);
@@ -131,7 +138,9 @@ int RunDesign(const DesignOptions& opt) {
     out += fmt::format("{:>12} {:>12} {:>5} {:>7}  {}\n", "max_deg2", "mean_deg2", "bits", "deg", "codes (one witness)");
     for (const FamilyDesign& f : r.front) out += FamilyLine(f, bit_deg) + "\n";
     if (r.front.empty()) out += "(no family of this size meets the rules at this length)\n";
-    if (r.paper_considered) {
+    if (r.stopped) {
+      out += "(interrupted: the front above is partial, the paper's family was not compared)\n";
+    } else if (r.paper_considered) {
       out += "paper's C_i family:\n" + FamilyLine(r.paper, bit_deg) + "\n";
       if (r.paper_optimal)
         out += fmt::format("the paper's family is Pareto-optimal among codes up to {} bits ({}).\n", length,
@@ -145,7 +154,8 @@ int RunDesign(const DesignOptions& opt) {
     if (std::isfinite(smallest))
       out += fmt::format("the scene's smallest window (far table corner) holds {} bits.\n", Num(smallest, 4));
   }
-  std::fwrite(out.data(), 1, out.size(), stdout);
+  WriteStdout(out);
+  if (r.stopped) return ReportInterrupted(progress.DoneText() + "; the front above covers the bound levels searched");
   return kExitOk;
 }
 
@@ -211,7 +221,7 @@ int RunCheck(const CheckOptions& opt) {
     if (bits > 0) out += fmt::format("a window needs {} bits to identify any of these beacons\n", bits);
     out += ok ? "the family is valid\n" : "the family is NOT valid\n";
   }
-  std::fwrite(out.data(), 1, out.size(), stdout);
+  WriteStdout(out);
   return ok ? kExitOk : kExitFailure;
 }
 

@@ -10,6 +10,7 @@
 #include "engine/units.h"
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
+#include "workbench/progress.h"
 
 namespace beams::cli {
 
@@ -21,6 +22,10 @@ struct DecodeOptions {
   Format format = Format::kTable;
 };
 
+// progress is told in MB of the capture, every so many edges.
+constexpr int64_t kEdgesPerProgress = 1 << 14;
+int64_t Megabytes(std::streamoff bytes) { return bytes > 0 ? (static_cast<int64_t>(bytes) + (1 << 20) - 1) >> 20 : 0; }
+
 // check every line of the capture before anything is printed; false for a stream that
 // cannot be read twice (then the caller buffers its output instead).
 bool ValidateCapture(const std::string& path) {
@@ -28,9 +33,10 @@ bool ValidateCapture(const std::string& path) {
   if (!std::filesystem::is_regular_file(path, ec)) return false;
   std::ifstream in(path, std::ios::binary);
   CaptureReader reader(in, path);
+  Progress progress("beams decode: checking " + path, Megabytes(std::filesystem::file_size(path, ec)), "MB");
   Edge edge;
-  while (reader.Next(&edge)) {
-  }
+  for (int64_t n = 1; reader.Next(&edge); ++n)
+    if (n % kEdgesPerProgress == 0) progress.Set(Megabytes(in.tellg()));
   if (!reader.error().empty()) throw InputError(reader.error());
   return true;
 }
@@ -81,19 +87,29 @@ int RunDecode(const DecodeOptions& opt) {
     for (const Detection& d : detections) FormatDetection(scene, d, opt.format, &out);
     detections.clear();
     if (streaming && out.size() > (1 << 16)) {
-      std::fwrite(out.data(), 1, out.size(), stdout);
+      WriteStdout(out);
       out.clear();
     }
   };
+  std::error_code ec;
+  Progress progress("beams decode", streaming ? Megabytes(std::filesystem::file_size(opt.capture_path, ec)) : 0, "MB");
+  CatchInterrupt catching;
   Edge edge;
-  while (reader.Next(&edge)) {
+  int64_t edges = 0, windows = 0;
+  while (!Interrupted() && reader.Next(&edge)) {
     decoder.Push(edge, &detections);
+    windows += static_cast<int64_t>(detections.size());
     if (!detections.empty()) emit();
+    if (++edges % kEdgesPerProgress == 0) progress.Set(Megabytes(in.tellg()));
   }
   if (!reader.error().empty()) throw InputError(reader.error());
+  if (Interrupted()) {
+    WriteStdout(out);
+    return ReportInterrupted(std::to_string(edges) + " edges read, " + std::to_string(windows) + " windows decoded and printed above");
+  }
   decoder.Flush(&detections);
   emit();
-  std::fwrite(out.data(), 1, out.size(), stdout);
+  WriteStdout(out);
   return kExitOk;
 }
 

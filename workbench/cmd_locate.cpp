@@ -13,6 +13,7 @@
 #include "engine/units.h"
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
+#include "workbench/progress.h"
 
 namespace beams::cli {
 
@@ -83,7 +84,7 @@ class LocatePrinter {
   }
 
   void Flush() {
-    std::fwrite(buf_.data(), 1, buf_.size(), stdout);
+    WriteStdout(buf_);
     buf_.clear();
   }
 
@@ -123,17 +124,26 @@ int RunLocate(const LocateOptions& opt) {
       }
     }
   };
+  // the turns to report: all of them, or those finished before an interrupt.
+  int64_t turns = opt.turns;
   auto collect = [&](size_t r) {
     for (TurnRecord& rec : done)
-      if (rec.turn < opt.turns) ready[r].push_back(std::move(rec));
+      if (rec.turn < turns) ready[r].push_back(std::move(rec));
     done.clear();
   };
+  CatchInterrupt catching;
+  Progress progress("beams locate", opt.turns, "turns");
   for (int64_t turn = 0; turn < opt.turns; ++turn) {
+    if (Interrupted()) {
+      turns = turn;
+      break;
+    }
     for (size_t r = 0; r < runs.size(); ++r) {
       runs[r].Step(scene.robots[r].pose, &done);
       collect(r);
     }
     drain();
+    progress.Set(turn + 1);
   }
   for (size_t r = 0; r < runs.size(); ++r) {
     runs[r].Finish(&done);
@@ -141,6 +151,8 @@ int RunLocate(const LocateOptions& opt) {
   }
   drain();
   printer.Flush();
+  if (turns < opt.turns)
+    return ReportInterrupted(std::to_string(turns) + " of " + std::to_string(opt.turns) + " turns done, each printed above");
   return kExitOk;
 }
 

@@ -98,7 +98,7 @@ int RunMap(const MapOptions& opt) {
         Value(s.heading_p95_deg, false), Value(s.heading_max_deg, false), s.too_few_cells, s.singular_cells,
         s.collision_cells, s.cells);
   }
-  std::fwrite(out.data(), 1, out.size(), stdout);
+  WriteStdout(out);
   if (!opt.out_path.empty()) std::fprintf(stderr, "beams map: wrote %s\n", opt.out_path.c_str());
   return kExitOk;
 }

@@ -10,6 +10,7 @@
 #include "engine/units.h"
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
+#include "workbench/progress.h"
 
 namespace beams::cli {
 
@@ -63,14 +64,20 @@ int RunOptimize(const OptimizeOptions& opt) {
   if (opt.collision_margin_deg >= 0.0) po.collision_margin_rad = DegToRad(opt.collision_margin_deg);
   std::string why;
   if (!po.Validate(&why)) throw InputError("--beacons/--objective/--collision-margin-deg: " + why);
-  const PlacementResult r = OptimizePlacement(scene, po);
+  CatchInterrupt catching;
+  Progress progress("beams optimize", 0, "starting placements");
+  const PlacementResult r = OptimizePlacement(scene, po, [&](int64_t done, int64_t total) {
+    progress.SetTotal(total);
+    progress.Set(done);
+    return !Interrupted();
+  });
   if (r.status == PlacementStatus::kInvalidRegion || r.status == PlacementStatus::kInvalidOptions)
     throw InputError(opt.scene_path + ": placement: " + r.message);
   if (r.status != PlacementStatus::kOk) throw RuntimeFailure(opt.scene_path + ": " + r.message);
 
   const double improvement =
       r.original.feasible && r.original.objective_mm > 0.0 ? 100.0 * (1.0 - r.best.objective_mm / r.original.objective_mm) : NAN;
-  if (!opt.out_path.empty()) {
+  if (!opt.out_path.empty() && !r.stopped) {
     SceneDef best = WithBeacons(scene, r.best_m);
     best.placement.objective = po.objective;
     best.placement.beacons = static_cast<int>(r.best_m.size());
@@ -103,7 +110,10 @@ int RunOptimize(const OptimizeOptions& opt) {
     for (size_t k = 0; k < r.best_m.size(); ++k)
       out += fmt::format("  B{}  x_m {:>9}  y_m {:>9}\n", k + 1, Num(r.best_m[k].x(), 6), Num(r.best_m[k].y(), 6));
   }
-  std::fwrite(out.data(), 1, out.size(), stdout);
+  WriteStdout(out);
+  if (r.stopped)
+    return ReportInterrupted(progress.DoneText() + "; the optimum above is the best placement found so far" +
+                             (opt.out_path.empty() ? "" : ", " + opt.out_path + " was not written"));
   if (!opt.out_path.empty()) std::fprintf(stderr, "beams optimize: wrote %s\n", opt.out_path.c_str());
   return kExitOk;
 }

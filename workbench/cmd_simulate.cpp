@@ -11,6 +11,7 @@
 #include "engine/units.h"
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
+#include "workbench/progress.h"
 
 namespace beams::cli {
 
@@ -42,7 +43,6 @@ struct ErrorStats {
 class Printer {
  public:
   Printer(const SceneDef& scene, Format format) : scene_(scene), format_(format) {}
-  ~Printer() { Flush(); }
 
   void Header() {
     if (format_ == Format::kTable)
@@ -125,7 +125,7 @@ class Printer {
   }
 
   void Flush() {
-    std::fwrite(buf_.data(), 1, buf_.size(), stdout);
+    WriteStdout(buf_);
     buf_.clear();
   }
 
@@ -195,20 +195,29 @@ int RunSimulate(const SimulateOptions& opt) {
       }
     }
   };
+  // the turns to report: all of them, or those finished before an interrupt.
+  int64_t turns = opt.turns;
   auto collect = [&](size_t r) {
     for (TurnRecord& rec : done)
-      if (rec.turn < opt.turns) ready[r].push_back(std::move(rec));
+      if (rec.turn < turns) ready[r].push_back(std::move(rec));
     done.clear();
     if (capture && static_cast<int>(r) == edge_robot)
       for (const Edge& e : edges) WriteCaptureEdge(capture->stream(), e);
     edges.clear();
   };
+  CatchInterrupt catching;
+  Progress progress("beams simulate", opt.turns, "turns");
   for (int64_t turn = 0; turn < opt.turns; ++turn) {
+    if (Interrupted()) {
+      turns = turn;
+      break;
+    }
     for (size_t r = 0; r < runs.size(); ++r) {
       runs[r].Step(scene.robots[r].pose, &done, capture ? &edges : nullptr);
       collect(r);
     }
     drain();
+    progress.Set(turn + 1);
   }
   for (size_t r = 0; r < runs.size(); ++r) {
     runs[r].Finish(&done, capture ? &edges : nullptr);
@@ -217,6 +226,9 @@ int RunSimulate(const SimulateOptions& opt) {
   drain();
   if (opt.summary) printer.Summary(stats);
   printer.Flush();
+  if (turns < opt.turns)
+    return ReportInterrupted(std::to_string(turns) + " of " + std::to_string(opt.turns) + " turns done" +
+                             (opt.summary ? ", the summary above covers them" : ", each printed above"));
   if (capture) {
     capture->Commit();
     std::fprintf(stderr, "beams simulate: wrote %s\n", opt.edges_path.c_str());

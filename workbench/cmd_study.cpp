@@ -3,7 +3,6 @@
 // ideal-receiver Monte Carlo and experiment-like Monte Carlo), the curves of Figures 14, 16,
 // 17 and 18 as CSV and PNG, and the accuracy measure of VII-F.
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -17,6 +16,7 @@
 #include "engine/units.h"
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
+#include "workbench/progress.h"
 #include "workbench/render/chart.h"
 
 namespace beams::cli {
@@ -99,41 +99,13 @@ std::vector<Code> PaperCodes() {
   return codes;
 }
 
-// a progress bar on stderr, shown only when stderr is a terminal and the run is over a second.
-class Progress {
- public:
-  Progress(std::string label, int total)
-      : label_(std::move(label)), total_(total), tty_(::isatty(STDERR_FILENO) == 1),
-        start_(std::chrono::steady_clock::now()) {}
-  ~Progress() {
-    if (shown_) std::fprintf(stderr, "\r%*s\r", 72, "");
-  }
-  void Advance() {
-    ++done_;
-    SetProgress(label_ + ": " + std::to_string(done_) + " of " + std::to_string(total_) + " windows done");
-    if (!tty_) return;
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    if (elapsed < 1.0) return;
-    shown_ = true;
-    const int width = 40;
-    const int filled = total_ > 0 ? width * done_ / total_ : width;
-    std::fprintf(stderr, "\r%s [%s%s] %3d%%", label_.c_str(), std::string(static_cast<size_t>(filled), '#').c_str(),
-                 std::string(static_cast<size_t>(width - filled), ' ').c_str(), total_ > 0 ? 100 * done_ / total_ : 100);
-    std::fflush(stderr);
-  }
-
- private:
-  std::string label_;
-  int total_ = 0;
-  int done_ = 0;
-  bool tty_ = false;
-  bool shown_ = false;
-  std::chrono::steady_clock::time_point start_;
-};
-
+// a study's windows, counted by `progress`; stops early (result.stopped) on Ctrl-C.
 StudyResult RunOrThrow(const SensorDef& sensor, const Code& code, const std::vector<double>& windows,
                        const StudyOptions& options, Progress* progress) {
-  StudyResult r = RunStudy(sensor, code, windows, options, [&](int) { progress->Advance(); });
+  StudyResult r = RunStudy(sensor, code, windows, options, [&](int64_t, int64_t) {
+    progress->Add();
+    return !Interrupted();
+  });
   if (!r.ok) throw InputError(r.message);
   return r;
 }
@@ -240,7 +212,7 @@ void PrintTable2(const std::vector<Table2Row>& rows, Format format, const Table2
     out += fmt::format("\"note\":\"{}\",\"turns\":{},\"windows\":{},\"seed\":{},\"omega_deg_per_s\":{}}}\n",
                        valid ? "" : r.theory.note, opt.common.turns, opt.windows, opt.common.seed, Num(RadToDeg(omega), 9));
   }
-  std::fwrite(out.data(), 1, out.size(), stdout);
+  WriteStdout(out);
 }
 
 int RunTable2(const Table2Options& opt) {
@@ -250,17 +222,25 @@ int RunTable2(const Table2Options& opt) {
   const std::vector<double> windows = PaperWindowsOrThrow(sensor, opt.windows);
   const StudyOptions so = MakeStudyOptions(opt.common);
   const SensorDef ideal = IdealSensor(sensor);
-  Progress progress("beams study table2", static_cast<int>(2 * codes.size() * windows.size()));
+  CatchInterrupt catching;
+  Progress progress("beams study table2", static_cast<int64_t>(2 * codes.size() * windows.size()), "windows");
   std::vector<Table2Row> rows;
   for (const Code& c : codes) {
     Table2Row row;
     row.code = c;
     row.theory = ComputeCodeTheory(c, sensor.bit_s, sensor.omega_rad_per_s());
-    row.simulation = Summarise(RunOrThrow(ideal, c, windows, so, &progress));
-    row.experiment_like = Summarise(RunOrThrow(sensor, c, windows, so, &progress));
+    const StudyResult simulation = RunOrThrow(ideal, c, windows, so, &progress);
+    if (simulation.stopped) break;
+    const StudyResult experiment_like = RunOrThrow(sensor, c, windows, so, &progress);
+    if (experiment_like.stopped) break;
+    row.simulation = Summarise(simulation);
+    row.experiment_like = Summarise(experiment_like);
     rows.push_back(row);
   }
   PrintTable2(rows, opt.common.format, opt, sensor.omega_rad_per_s());
+  if (rows.size() < codes.size())
+    return ReportInterrupted(progress.DoneText() + "; the rows above are the " + std::to_string(rows.size()) + " of " +
+                             std::to_string(codes.size()) + " codes finished");
   return kExitOk;
 }
 
@@ -314,8 +294,10 @@ int RunCurves(const CurvesOptions& opt) {
   std::error_code ec;
   if (!fs::is_directory(opt.out_dir, ec)) throw InputError("-o: the folder " + opt.out_dir + " does not exist");
 
-  Progress progress("beams study curves", static_cast<int>(windows.size()));
+  CatchInterrupt catching;
+  Progress progress("beams study curves", static_cast<int64_t>(windows.size()), "windows");
   const StudyResult r = RunOrThrow(sensor, code, windows, MakeStudyOptions(opt.common), &progress);
+  if (r.stopped) return ReportInterrupted(progress.DoneText() + "; nothing written (the curves need every window)");
   const CodeTheory th = ComputeCodeTheory(code, sensor.bit_s, sensor.omega_rad_per_s());
   const double min_burst_s = !ideal && sensor.receiver.and_hypothesis ? sensor.receiver.min_burst_fraction * sensor.bit_s : 0.0;
 
@@ -428,7 +410,9 @@ int RunAccuracy(const AccuracyOptions& opt) {
   std::vector<Code> codes = opt.codes.empty() ? PaperCodes() : ParseCodes(opt.codes, "--code");
   const std::vector<double> windows = PaperWindowsOrThrow(sensor, opt.windows);
   const StudyOptions so = MakeStudyOptions(opt.common);
-  Progress progress("beams study accuracy", static_cast<int>(codes.size() * windows.size()));
+  CatchInterrupt catching;
+  Progress progress("beams study accuracy", static_cast<int64_t>(codes.size() * windows.size()), "windows");
+  size_t finished = 0;
   std::string out;
   if (opt.common.format == Format::kTable) {
     out += fmt::format("accuracy over the working range {}-{} deg ({} windows x {} turns, experiment-like receiver)\n",
@@ -438,7 +422,10 @@ int RunAccuracy(const AccuracyOptions& opt) {
                        "bias_min", "bias_max", "bias_range", "var_b_max", "error", kPaperBiasRange_deg, kPaperError_deg);
   }
   for (const Code& c : codes) {
-    const StudySummary s = Summarise(RunOrThrow(sensor, c, windows, so, &progress));
+    const StudyResult result = RunOrThrow(sensor, c, windows, so, &progress);
+    if (result.stopped) break;
+    ++finished;
+    const StudySummary s = Summarise(result);
     const double range = RadToDeg(s.bias_b_range_rad());
     const double var = RadToDeg(RadToDeg(s.var_b_max_rad2));
     const double error = std::sqrt(var + range * range);
@@ -454,7 +441,10 @@ int RunAccuracy(const AccuracyOptions& opt) {
       out += fmt::format("{:<6} {:>12} {:>12} {:>12} {:>14} {:>12}\n", c.name, Num(RadToDeg(s.bias_b_min_rad), 4),
                          Num(RadToDeg(s.bias_b_max_rad), 4), Num(range, 4), Num(var, 4), Num(error, 4));
   }
-  std::fwrite(out.data(), 1, out.size(), stdout);
+  WriteStdout(out);
+  if (finished < codes.size())
+    return ReportInterrupted(progress.DoneText() + "; the rows above are the " + std::to_string(finished) + " of " +
+                             std::to_string(codes.size()) + " codes finished");
   return kExitOk;
 }
 

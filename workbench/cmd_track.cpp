@@ -13,6 +13,7 @@
 #include "engine/units.h"
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
+#include "workbench/progress.h"
 
 namespace beams::cli {
 
@@ -99,7 +100,7 @@ void PrintTable(const SceneDef& scene, const TrackResult& r, bool summary_only) 
                          Cell(m[2].ok, 1e3 * m[2].position_error_m, 4), Cell(m[0].ok, RadToDeg(m[0].heading_error_rad), 3),
                          Cell(m[1].ok, RadToDeg(m[1].heading_error_rad), 3), Cell(m[2].ok, RadToDeg(m[2].heading_error_rad), 3));
       if (out.size() > (1 << 16)) {
-        std::fwrite(out.data(), 1, out.size(), stdout);
+        WriteStdout(out);
         out.clear();
       }
     }
@@ -127,7 +128,7 @@ void PrintTable(const SceneDef& scene, const TrackResult& r, bool summary_only) 
       "compensated {}, ekf {}; IR windows {}, accepted {}; odometry slips {}\n",
       a.windows, a.occluded, a.missed, a.ghost_windows, a.ghosts_accepted, a.methods[0].ghosts_used,
       a.methods[1].ghosts_used, a.methods[2].ghosts_used, a.interference_windows, a.interference_accepted, a.slips);
-  std::fwrite(out.data(), 1, out.size(), stdout);
+  WriteStdout(out);
 }
 
 int RunTrack(const TrackCliOptions& opt) {
@@ -146,7 +147,13 @@ int RunTrack(const TrackCliOptions& opt) {
     }
   }
   to.keep_turns = !opt.summary;
-  const TrackResult r = Track(scene, to);
+  CatchInterrupt catching;
+  Progress progress("beams track", 0, "robot-turns");
+  const TrackResult r = Track(scene, to, [&](int64_t done, int64_t total) {
+    progress.SetTotal(total);
+    progress.Set(done);
+    return !Interrupted();
+  });
   if (!r.ok) throw InputError(opt.scene_path + ": " + r.message);
   if (opt.format == Format::kJson) {
     std::string out = fmt::format("{{\"scene\":\"{}\",\"seed\":{},\"duration_s\":{},\"turns_per_robot\":{},\"turns\":[",
@@ -156,10 +163,11 @@ int RunTrack(const TrackCliOptions& opt) {
     for (size_t i = 0; i < r.robots.size(); ++i)
       out += (i ? "," : "") + SummaryJson(scene.robots[static_cast<size_t>(r.robots[i].robot)].name, r.robots[i]);
     out += "],\n\"summary\":" + SummaryJson("all", r.all) + "}\n";
-    std::fwrite(out.data(), 1, out.size(), stdout);
+    WriteStdout(out);
   } else {
     PrintTable(scene, r, opt.summary);
   }
+  if (r.stopped) return ReportInterrupted(progress.DoneText() + "; the summary above covers them");
   return kExitOk;
 }
 

@@ -104,7 +104,7 @@ int RunTriangulate(const TriangulateOptions& opt) {
                       "message      {}\n",
                       cell(x), cell(y), cell(heading_deg), cell(reliability), status, method, message);
   }
-  std::fwrite(out.data(), 1, out.size(), stdout);
+  WriteStdout(out);
   return ok ? kExitOk : kExitFailure;
 }
 
