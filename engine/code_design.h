@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/code.h"
+#include "engine/onboard/code.h"
 #include "engine/progress.h"
 
 namespace beams {
