@@ -21,6 +21,7 @@ add_executable(beams_onboard_tests
   onboard_total_test.cpp
   $<TARGET_OBJECTS:beams_onboard_headers_check>
 )
+target_compile_definitions(beams_onboard_tests PRIVATE BEAMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(beams_onboard_tests PRIVATE beams::onboard GTest::gtest_main beams_warnings)
 gtest_discover_tests(beams_onboard_tests DISCOVERY_TIMEOUT 60)
 

@@ -1,7 +1,14 @@
 // The `beams simulate` and `beams decode` commands, run as a user runs them.
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -168,6 +175,94 @@ TEST(DecodeCli, BadCapturesAreExitTwoWithTheLine) {
   r = RunBeams({"decode", cap});
   EXPECT_EQ(r.exit_code, 2);
   std::filesystem::remove_all(dir);
+}
+
+
+TEST(DecodeCli, LogicAnalyzerExportsDecodeAsTheCaptureTheyRecorded) {
+  const std::string sample = SourcePath("docs/samples/");
+  const auto beams = RunBeams({"decode", sample + "eurobot-capture.csv", "--scene", kScene, "--format", "csv"});
+  ASSERT_EQ(beams.exit_code, 0) << beams.err;
+  ASSERT_EQ(Lines(beams.out).size(), 31u);  // the header and 3 beacons x 10 turns
+  const auto sigrok = RunBeams({"decode", sample + "eurobot-sigrok.csv", "--scene", kScene, "--format", "csv"});
+  ASSERT_EQ(sigrok.exit_code, 0) << sigrok.err;
+  EXPECT_EQ(sigrok.out, beams.out);
+  // what the conversion did is reported: 25 MHz samples, 40 ns = 0.025 tick off at most.
+  EXPECT_NE(sigrok.err.find("logic-analyzer export, column \"logic\": 668 rows, 656 edges; times rounded to 625000 Hz "
+                            "ticks, at most 0.025 tick (0.040 us) off; time resolution 0.0250 tick (0.0400 us)"),
+            std::string::npos)
+      << sigrok.err;
+  const auto saleae =
+      RunBeams({"decode", sample + "eurobot-saleae.csv", "--scene", kScene, "--format", "csv", "--active-low"});
+  ASSERT_EQ(saleae.exit_code, 0) << saleae.err;
+  EXPECT_EQ(saleae.out, beams.out);
+  // the same export with the wrong polarity decodes no beacon at all.
+  const auto inverted = RunBeams({"decode", sample + "eurobot-saleae.csv", "--scene", kScene, "--format", "csv"});
+  ASSERT_EQ(inverted.exit_code, 0) << inverted.err;
+  EXPECT_EQ(inverted.out.find(",ok,"), std::string::npos);
+  const auto bad = RunBeams({"decode", sample + "eurobot-sigrok.csv", "--scene", kScene, "--channel", "D3"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("eurobot-sigrok.csv:5: expected the channel \"D3\" to be one of the logic columns \"logic\""),
+            std::string::npos)
+      << bad.err;
+  EXPECT_TRUE(bad.out.empty());
+  EXPECT_EQ(RunBeams({"decode", sample + "eurobot-sigrok.csv", "--scene", kScene, "--time-unit", "fortnight"}).exit_code, 2);
+}
+
+// `beams decode -` prints each window as soon as the decoder closes it, while the stream is
+// still open (a serial port, `tail -f`): here the first turn's edges and one edge of the
+// next turn are written, and B2's window must come out before more is written.
+TEST(DecodeCli, AStreamOnStandardInputIsDecodedAsItArrives) {
+  std::vector<std::string> edges;
+  for (const std::string& line : Lines(testing::ReadText(SourcePath("docs/samples/eurobot-capture.csv"))))
+    if (!line.empty() && std::isdigit(static_cast<unsigned char>(line[0]))) edges.push_back(line);
+  int to_child[2], from_child[2];
+  ASSERT_EQ(::pipe(to_child), 0);
+  ASSERT_EQ(::pipe(from_child), 0);
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::dup2(to_child[0], 0);
+    ::dup2(from_child[1], 1);
+    ::close(to_child[1]);
+    ::close(from_child[0]);
+    ::execl(BEAMS_EXE, BEAMS_EXE, "decode", "-", "--scene", kScene.c_str(), "--format", "csv", "--quiet",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(to_child[0]);
+  ::close(from_child[1]);
+  // B2's window (the first) ends at tick 17603; the next window starts at 31554.
+  std::string written;
+  for (const std::string& e : edges) {
+    written += e + "\n";
+    if (std::stoll(e) >= 31554) break;
+  }
+  ASSERT_EQ(::write(to_child[1], written.data(), written.size()), static_cast<ssize_t>(written.size()));
+  std::string out;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (out.find(",B2,ok,") == std::string::npos && std::chrono::steady_clock::now() < deadline) {
+    pollfd p{from_child[0], POLLIN, 0};
+    if (::poll(&p, 1, 100) <= 0) continue;
+    char buf[4096];
+    const ssize_t n = ::read(from_child[0], buf, sizeof buf);
+    if (n <= 0) break;
+    out.append(buf, static_cast<size_t>(n));
+  }
+  EXPECT_NE(out.find("0,B2,ok,accepted,16419,17603,"), std::string::npos) << out;
+  EXPECT_EQ(out.find(",B1,"), std::string::npos) << "B1's window is still open";
+  // the rest of the recording, then the end of the stream: everything comes out.
+  std::string rest;
+  for (size_t i = Lines(written).size(); i < edges.size(); ++i) rest += edges[i] + "\n";
+  ASSERT_EQ(::write(to_child[1], rest.data(), rest.size()), static_cast<ssize_t>(rest.size()));
+  ::close(to_child[1]);
+  char buf[4096];
+  for (ssize_t n; (n = ::read(from_child[0], buf, sizeof buf)) > 0;) out.append(buf, static_cast<size_t>(n));
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  EXPECT_NE(out.find("0,B1,ok,accepted,31554,"), std::string::npos) << out;
+  EXPECT_EQ(Lines(out).size(), 31u);  // the header and 3 beacons x 10 turns
+  ::close(from_child[0]);
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
-// libFuzzer target: the capture reader and the decoder behind it on arbitrary bytes.
+// libFuzzer target: the capture reader (both formats, told apart as the CLI does) and the
+// decoder behind it on arbitrary bytes.
 #include <cstddef>
 #include <cstdint>
 #include <sstream>
@@ -14,10 +15,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::vector<beams::Detection> out;
   beams::Edge edge;
   int64_t last = -1;
+  int level = -1;
   while (reader.Next(&edge)) {
-    // the reader only hands out non-decreasing ticks and alternating levels.
-    if (edge.tick < last || edge.level > 1) __builtin_trap();
+    // the reader only hands out non-negative, non-decreasing ticks and alternating levels,
+    // in either format (beams' own or a logic analyzer's export).
+    if (edge.tick < 0 || edge.tick < last || edge.level > 1 || edge.level == level) __builtin_trap();
     last = edge.tick;
+    level = edge.level;
     decoder.Push(edge, &out);
   }
   decoder.Flush(&out);
