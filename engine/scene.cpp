@@ -224,6 +224,18 @@ void ParseRender(JsonReader r, RenderDef* d) {
   d->has_turret = r.Has("turret_deg");
   d->turret_rad = DegToRad(r.Number("turret_deg", RadToDeg(d->turret_rad), -360.0, 360.0));
   d->ellipse_k_sigma = r.Number("ellipse_k_sigma", d->ellipse_k_sigma, 0.1, 10.0);
+  if (r.Has("heatmap_range_mm")) {
+    const std::vector<nlohmann::json> range = r.Array("heatmap_range_mm");
+    const std::string where = r.Child("heatmap_range_mm");
+    const char* expected = "[MIN_MM, MAX_MM], two numbers with 0 <= MIN_MM < MAX_MM";
+    if (range.size() != 2 || !range[0].is_number() || !range[1].is_number())
+      throw JsonError{where, expected, range.size() != 2 ? std::to_string(range.size()) + " items" : "a non-number"};
+    d->heatmap_min_mm = range[0].get<double>();
+    d->heatmap_max_mm = range[1].get<double>();
+    if (!(d->heatmap_min_mm >= 0.0 && d->heatmap_max_mm > d->heatmap_min_mm && std::isfinite(d->heatmap_max_mm)))
+      throw JsonError{where, expected, "[" + JsonReader::Describe(range[0]) + ", " + JsonReader::Describe(range[1]) + "]"};
+    d->has_heatmap_range = true;
+  }
   r.Finish();
 }
 
@@ -578,6 +590,7 @@ std::string SceneToJson(const SceneDef& s) {
   render["turns"] = rd.turns;
   if (rd.has_turret) render["turret_deg"] = Clean(RadToDeg(rd.turret_rad));
   render["ellipse_k_sigma"] = rd.ellipse_k_sigma;
+  if (rd.has_heatmap_range) render["heatmap_range_mm"] = {rd.heatmap_min_mm, rd.heatmap_max_mm};
   j["render"] = render;
   const PositioningDef& pd = s.positioning;
   j["positioning"] = {{"bearing_sigma_deg", Clean(RadToDeg(pd.bearing_sigma_rad))},

@@ -148,6 +148,9 @@ struct RenderDef {
   bool has_turret = false;          // draw the field-of-view cone at turret_rad ...
   double turret_rad = 0.0;          // ... robot frame; else at the first beacon in range
   double ellipse_k_sigma = 3.0;     // drawn ellipses, in sigmas
+  bool has_heatmap_range = false;   // a fixed heatmap colour scale, mm ...
+  double heatmap_min_mm = 0.0;      // ... 0 <= min < max
+  double heatmap_max_mm = 0.0;
 };
 
 struct SceneDef {

@@ -51,6 +51,7 @@ add_executable(beams_render_tests
   workbench_render_chart_test.cpp
   workbench_render_cli_test.cpp
   workbench_render_colour_map_test.cpp
+  workbench_render_draw_test.cpp
   workbench_render_image_test.cpp
   workbench_render_layers_test.cpp
   workbench_render_scene_render_test.cpp

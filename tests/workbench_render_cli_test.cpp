@@ -63,6 +63,10 @@ TEST(RenderCli, BadInputExitsTwoWithoutAFile) {
       {{"--size", "big"}, "--size"},
       {{"--size", "10x10"}, "10x10"},
       {{"--size", "99999x100"}, "WIDTHxHEIGHT"},
+      {{"--heatmap-range", "20,5"}, "--heatmap-range: expected MIN_MM,MAX_MM"},
+      {{"--heatmap-range", "-1,5"}, "--heatmap-range"},
+      {{"--heatmap-range", "5"}, "--heatmap-range"},
+      {{"--heatmap-range", "a,b"}, "--heatmap-range"},
   };
   for (const Case& c : cases) {
     std::vector<std::string> a = {"render", kScene, "-o", out};
@@ -80,6 +84,72 @@ TEST(RenderCli, BadInputExitsTwoWithoutAFile) {
   const CliResult no_scene = RunBeams({"render", dir + "/none.json", "-o", out});
   EXPECT_EQ(no_scene.exit_code, 2);
   EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(RenderCli, EverySizeFromTheMinimumRendersOrIsRefused) {
+  // these sizes never finished before the dashes were clipped to the view.
+  const std::string dir = ScratchDir("render-sizes");
+  for (const char* size : {"320x240", "400x300", "500x340", "641x241", "320x2000"}) {
+    const std::string out = dir + "/" + size + ".png";
+    const CliResult r = RunBeams({"render", SourcePath("scenes/match.json"), "-o", out, "--size", size});
+    ASSERT_EQ(r.exit_code, 0) << size << ": " << r.err;
+    render::RgbaImage img;
+    std::string why;
+    ASSERT_TRUE(render::ReadPng(out, &img, &why)) << why;
+    EXPECT_EQ(std::to_string(img.width) + "x" + std::to_string(img.height), size);
+  }
+  const CliResult small = RunBeams({"render", kScene, "-o", dir + "/s.png", "--size", "319x240"});
+  EXPECT_EQ(small.exit_code, 2);
+  EXPECT_NE(small.err.find("320..8192 x 240..8192"), std::string::npos) << small.err;
+  // a thumbnail says what it leaves out.
+  const CliResult thumb = RunBeams({"render", kScene, "-o", dir + "/t.png", "--size", "320x240"});
+  EXPECT_NE(thumb.err.find("legend, colour bar and insets are left out at 320x240"), std::string::npos) << thumb.err;
+}
+
+TEST(RenderCli, OpaqueUnlessTransparentIsAsked) {
+  const std::string dir = ScratchDir("render-alpha");
+  ASSERT_EQ(RunBeams({"render", kScene, "-o", dir + "/o.png", "--size", "640x440", "--turns", "2"}).exit_code, 0);
+  ASSERT_EQ(RunBeams({"render", kScene, "-o", dir + "/t.png", "--size", "640x440", "--turns", "2", "--transparent"}).exit_code, 0);
+  render::RgbaImage o, t;
+  std::string why;
+  ASSERT_TRUE(render::ReadPng(dir + "/o.png", &o, &why)) << why;
+  ASSERT_TRUE(render::ReadPng(dir + "/t.png", &t, &why)) << why;
+  long opaque = 0, clear = 0;
+  for (size_t k = 3; k < o.rgba.size(); k += 4) opaque += o.rgba[k] == 255, clear += t.rgba[k] == 0;
+  EXPECT_EQ(opaque, 640L * 440);
+  EXPECT_GT(clear, 640L * 440 / 5);  // the page and the hall around the table
+  EXPECT_EQ(o.at(5, 5)[3], 255);
+  EXPECT_EQ(t.at(5, 5)[3], 0);
+}
+
+TEST(RenderCli, HeatmapRangeFromTheCommandLineOrTheScene) {
+  const std::string dir = ScratchDir("render-range");
+  // the same fixed scale from --heatmap-range and from render.heatmap_range_mm: same pixels.
+  std::string text = ReadText(SourcePath("scenes/heatmap.json"));
+  const std::string key = "\"render\": {";
+  ASSERT_NE(text.find(key), std::string::npos);
+  text.replace(text.find(key), key.size(), key + "\"heatmap_range_mm\": [0, 40], ");
+  std::ofstream(dir + "/fixed.json") << text;
+  const std::vector<std::string> common = {"--size", "800x550", "--turns", "2"};
+  auto render = [&](std::vector<std::string> args) {
+    args.insert(args.end(), common.begin(), common.end());
+    const CliResult r = RunBeams(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return ReadText(args[3]);
+  };
+  const std::string cli = render({"render", SourcePath("scenes/heatmap.json"), "-o", dir + "/cli.png", "--heatmap-range", "0,40"});
+  const std::string scene = render({"render", dir + "/fixed.json", "-o", dir + "/scene.png"});
+  const std::string own = render({"render", SourcePath("scenes/heatmap.json"), "-o", dir + "/own.png"});
+  EXPECT_EQ(cli, scene);
+  EXPECT_NE(cli, own);
+  // a bad range in the scene names the file and the field.
+  text.replace(text.find("[0, 40]"), 7, "[40, 0]");
+  std::ofstream(dir + "/bad.json") << text;
+  const CliResult bad = RunBeams({"render", dir + "/bad.json", "-o", dir + "/bad.png"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("render.heatmap_range_mm"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("bad.json"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir + "/bad.png"));
 }
 
 TEST(RenderCli, AFrameSequenceOverTheLimitIsRefusedBeforeAnyFrame) {

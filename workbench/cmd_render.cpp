@@ -29,6 +29,10 @@ void RegisterRender(CLI::App& app) {
     cmd->add_option("--time", opt->time_s, "scene time drawn, s (robots on trajectories; default: the end of the run)")
         ->check(CLI::Range(0.0, 1e5));
     cmd->add_option("--frames", opt->frames_dir, "write a numbered frame sequence of the run to this folder");
+    cmd->add_option("--heatmap-range", opt->heatmap_range,
+                    "fixed heatmap colour scale MIN_MM,MAX_MM (default: the scene's render.heatmap_range_mm, else "
+                    "each map's own); log when MIN_MM > 0 and MAX_MM > 20 MIN_MM");
+    cmd->add_flag("--transparent", opt->transparent, "leave the background transparent (default: opaque)");
     cmd->add_option("--fps", opt->fps, "frames per second of scene time for --frames (default 2)")->check(CLI::Range(0.01, 100.0));
     return [opt, watch] {
       const auto once = [opt] { return Drawing().render(*opt); };

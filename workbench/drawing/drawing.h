@@ -32,6 +32,9 @@ struct RenderCommand {
   std::optional<double> time_s;  // the instant drawn (robots on trajectories)
   std::string frames_dir;        // a numbered frame sequence of the run
   double fps = 2.0;
+  std::string heatmap_range;     // "MIN_MM,MAX_MM", empty: the scene's, else from each map
+  bool transparent = false;      // leave the background transparent
+  std::string compare_path;      // a second scene: both placements and their difference
 };
 
 // `beams tune` (cmd_tune.cpp).
@@ -58,7 +61,7 @@ struct DrawingModule {
 };
 
 // raised whenever an entry point or one of the structs above changes.
-inline constexpr int kDrawingAbi = 1;
+inline constexpr int kDrawingAbi = 2;
 inline constexpr size_t kDrawingSizes[3] = {sizeof(RenderCommand), sizeof(TuneCommand), sizeof(render::ChartDef)};
 
 // the module, opened on first use: $BEAMS_DRAWING_MODULE if set, else libbeams_draw.so next

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <cstdlib>
 #include <regex>
 
 #include <fmt/format.h>
@@ -28,6 +29,24 @@ void ParseSize(const std::string& text, int* w, int* h) {
     throw InputError("--size: expected WIDTHxHEIGHT in pixels (e.g. 1600x1100), found \"" + text + "\"");
   *w = std::stoi(m[1]);
   *h = std::stoi(m[2]);
+}
+
+// "2,20" -> a fixed heatmap range, or InputError.
+render::HeatmapRange ParseHeatmapRange(const std::string& text) {
+  static const std::regex kRange(R"(^\s*([-+0-9.eE]+)\s*,\s*([-+0-9.eE]+)\s*$)");
+  std::smatch m;
+  render::HeatmapRange r;
+  std::string why;
+  if (std::regex_match(text, m, kRange)) {
+    char* end0 = nullptr;
+    char* end1 = nullptr;
+    const std::string a = m[1], b = m[2];
+    r.min_mm = std::strtod(a.c_str(), &end0);
+    r.max_mm = std::strtod(b.c_str(), &end1);
+    r.set = *end0 == '\0' && *end1 == '\0';
+    if (r.set && r.Validate(&why)) return r;
+  }
+  throw InputError("--heatmap-range: expected MIN_MM,MAX_MM with 0 <= MIN_MM < MAX_MM (e.g. 0,20), found \"" + text + "\"");
 }
 
 // the most frames one --frames run writes.
@@ -74,6 +93,8 @@ int RunRender(const RenderCommand& opt) {
   std::string why;
   if (!render::RenderOptionsFrom(scene, &ro, &why)) throw InputError(opt.scene_path + ": render.layers: " + why);
   if (!opt.size.empty()) ParseSize(opt.size, &ro.width_px, &ro.height_px);
+  if (!opt.heatmap_range.empty()) ro.heatmap_range = ParseHeatmapRange(opt.heatmap_range);
+  ro.transparent = opt.transparent;
   if (!opt.layers.empty() && !render::ParseLayers(opt.layers, ro.layers, &ro.layers, &why))
     throw InputError("--layers: " + why);
   if (!ro.Validate(&why)) throw InputError((opt.size.empty() ? opt.scene_path + ": render." : std::string("--")) + why);
@@ -96,7 +117,9 @@ int RunRender(const RenderCommand& opt) {
   frame.motion = render::MotionOverlay{track, t};
   render::SceneRenderer renderer;
   render::RgbaImage image;
-  if (!renderer.Render(frame, ro, &image, &why)) throw RuntimeFailure("render: " + why);
+  render::RenderStats stats;
+  if (!renderer.Render(frame, ro, &image, &why, &stats)) throw RuntimeFailure("render: " + why);
+  if (!stats.layout_note.empty()) std::fprintf(stderr, "beams render: %s\n", stats.layout_note.c_str());
   const std::string png = render::EncodePng(image);
   out.stream().write(png.data(), static_cast<std::streamsize>(png.size()));
   out.Commit();

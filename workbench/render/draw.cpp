@@ -12,6 +12,8 @@
 #include <vtkProperty.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
+#include <vtkTextRenderer.h>
+#include <vtkRenderStepsPass.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkCellData.h>
 #include <vtkImageData.h>
@@ -43,6 +45,31 @@ vtkSmartPointer<vtkActor> Unlit(vtkPolyData* poly, Rgb c, double opacity, double
   return actor;
 }
 
+// Arial at the style's size, colour, alignment and background.
+void ApplyStyle(vtkTextProperty* p, const TextStyle& style) {
+  SetFont(p, style.size_px, style.colour, style.bold);
+  switch (style.h) {
+    case HAlign::kLeft: p->SetJustificationToLeft(); break;
+    case HAlign::kCentre: p->SetJustificationToCentered(); break;
+    case HAlign::kRight: p->SetJustificationToRight(); break;
+  }
+  switch (style.v) {
+    case VAlign::kBottom: p->SetVerticalJustificationToBottom(); break;
+    case VAlign::kCentre: p->SetVerticalJustificationToCentered(); break;
+    case VAlign::kTop: p->SetVerticalJustificationToTop(); break;
+  }
+  if (style.background_opacity > 0.0) {
+    p->SetBackgroundColor(style.background.r, style.background.g, style.background.b);
+    p->SetBackgroundOpacity(style.background_opacity);
+  }
+}
+
+// the text's box {x0, x1, y0, y1} in pixels from its anchor (FreeType metrics, 72 dpi as
+// the render window draws); false when it cannot be measured.
+bool TextBox(vtkTextProperty* p, const std::string& text, int box[4]) {
+  return vtkTextRenderer::GetInstance()->GetBoundingBox(p, text, box, 72);
+}
+
 vtkSmartPointer<vtkPoints> Points(const std::vector<Eigen::Vector2d>& pts, double z) {
   auto points = vtkSmartPointer<vtkPoints>::New();
   points->SetDataTypeToDouble();
@@ -63,6 +90,10 @@ View::View(vtkRenderWindow* window, int window_w, int window_h, PixelRect rect, 
   renderer_->AutomaticLightCreationOff();
   renderer_->SetUseDepthPeeling(false);
   renderer_->SetUseFXAA(false);
+  // the standard steps with plain alpha blending for translucent marks (drawn in layer
+  // order): no order-independent translucency pass and its window-sized buffers.
+  vtkNew<vtkRenderStepsPass> steps;
+  renderer_->SetPass(steps);
   vtkCamera* cam = renderer_->GetActiveCamera();
   cam->ParallelProjectionOn();
   cam->SetFocalPoint(centre_m.x(), centre_m.y(), 0.0);
@@ -90,30 +121,67 @@ std::vector<Eigen::Vector2d> Arc(const Eigen::Vector2d& c, double r, double a0, 
   return pts;
 }
 
-std::vector<std::vector<Eigen::Vector2d>> Dashes(const std::vector<Eigen::Vector2d>& pts, double on, double off) {
+bool ClipSegment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi,
+                 double* t0, double* t1) {
+  // Liang-Barsky: the segment's parameter range inside each slab, intersected.
+  double u0 = 0.0, u1 = 1.0;
+  const Eigen::Vector2d d = b - a;
+  for (int k = 0; k < 2; ++k) {
+    if (d[k] == 0.0) {
+      if (a[k] < lo[k] || a[k] > hi[k]) return false;
+      continue;
+    }
+    double e0 = (lo[k] - a[k]) / d[k], e1 = (hi[k] - a[k]) / d[k];
+    if (e0 > e1) std::swap(e0, e1);
+    u0 = std::max(u0, e0);
+    u1 = std::min(u1, e1);
+    if (!(u0 <= u1)) return false;
+  }
+  *t0 = u0;
+  *t1 = u1;
+  return true;
+}
+
+std::vector<std::vector<Eigen::Vector2d>> VisiblePieces(const std::vector<Eigen::Vector2d>& pts, double on, double off,
+                                                        const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
   std::vector<std::vector<Eigen::Vector2d>> out;
-  double phase = 0.0;  // distance into the current on+off period
-  std::vector<Eigen::Vector2d> cur;
+  const bool dashed = on > 0.0 && off > 0.0 && std::isfinite(on + off);
+  const double period = on + off;
+  std::vector<Eigen::Vector2d> cur;  // the piece being built
+  double cur_end = -1.0;             // where it ends, as length along the polyline
+  auto flush = [&] {
+    if (cur.size() > 1) out.push_back(std::move(cur));
+    cur.clear();
+  };
+  // [u0, u1] of the polyline (by length), on the segment a-b that starts at length `base`.
+  auto emit = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b, double base, double len, double u0, double u1) {
+    if (!(u1 > u0)) return;
+    const Eigen::Vector2d p0 = a + (b - a) * ((u0 - base) / len), p1 = a + (b - a) * ((u1 - base) / len);
+    if (cur.empty() || u0 != cur_end) {
+      flush();
+      cur.push_back(p0);
+    }
+    cur.push_back(p1);
+    cur_end = u1;
+  };
+  double base = 0.0;
   for (size_t i = 0; i + 1 < pts.size(); ++i) {
     const Eigen::Vector2d a = pts[i], b = pts[i + 1];
     const double len = (b - a).norm();
-    double s = 0.0;
-    while (s < len) {
-      const bool drawing = phase < on;
-      const double left = drawing ? on - phase : on + off - phase;
-      const double step = std::min(left, len - s);
-      const Eigen::Vector2d p0 = a + (b - a) * (s / len), p1 = a + (b - a) * ((s + step) / len);
-      if (drawing) {
-        if (cur.empty()) cur.push_back(p0);
-        cur.push_back(p1);
+    double t0 = 0.0, t1 = 0.0;
+    if (len > 0.0 && std::isfinite(len) && ClipSegment(a, b, lo, hi, &t0, &t1)) {
+      const double v0 = base + t0 * len, v1 = base + t1 * len;
+      if (!dashed) {
+        emit(a, b, base, len, v0, v1);
+      } else {
+        // dash k covers [k period, k period + on].
+        for (double k = std::floor(v0 / period); k * period < v1; k += 1.0)
+          emit(a, b, base, len, std::max(v0, k * period), std::min(v1, k * period + on));
       }
-      s += step;
-      phase += step;
-      if (drawing && phase >= on && !cur.empty()) out.push_back(std::move(cur)), cur.clear();
-      if (phase >= on + off) phase = 0.0;
     }
+    base += std::isfinite(len) ? len : 0.0;
   }
-  if (cur.size() > 1) out.push_back(std::move(cur));
+  flush();
   return out;
 }
 
@@ -122,9 +190,11 @@ void View::Line(const std::vector<Eigen::Vector2d>& pts_in, Rgb c, double width_
   if (pts_in.size() < 2) return;
   std::vector<Eigen::Vector2d> pts = pts_in;
   if (closed) pts.push_back(pts.front());
-  std::vector<std::vector<Eigen::Vector2d>> pieces;
-  if (dash_px > 0.0) pieces = Dashes(pts, M(dash_px), M(0.7 * dash_px));
-  else pieces.push_back(pts);
+  // the visible box, widened by the line's width so that its ends keep their shape.
+  const Eigen::Vector2d margin = Eigen::Vector2d::Constant(M(width_px + 2.0));
+  const std::vector<std::vector<Eigen::Vector2d>> pieces =
+      VisiblePieces(pts, dash_px > 0.0 ? M(dash_px) : 0.0, M(0.7 * dash_px), min_m() - margin, max_m() + margin);
+  if (pieces.empty()) return;
   std::vector<Eigen::Vector2d> all;
   vtkNew<vtkCellArray> lines;
   for (const auto& piece : pieces) {
@@ -243,27 +313,42 @@ void View::Text(const std::string& text, const Eigen::Vector2d& at_m, const Text
 }
 
 void View::TextPx(const std::string& text, double x_px, double y_px, const TextStyle& style) {
+  // a label of something outside the view is not drawn (insets, a still view while dragging).
+  if (x_px < 0.0 || y_px < 0.0 || x_px > rect_.w || y_px > rect_.h) return;
   vtkNew<vtkTextActor> actor;
   actor->SetInput(text.c_str());
   vtkTextProperty* p = actor->GetTextProperty();
-  SetFont(p, style.size_px, style.colour, style.bold);
-  switch (style.h) {
-    case HAlign::kLeft: p->SetJustificationToLeft(); break;
-    case HAlign::kCentre: p->SetJustificationToCentered(); break;
-    case HAlign::kRight: p->SetJustificationToRight(); break;
-  }
-  switch (style.v) {
-    case VAlign::kBottom: p->SetVerticalJustificationToBottom(); break;
-    case VAlign::kCentre: p->SetVerticalJustificationToCentered(); break;
-    case VAlign::kTop: p->SetVerticalJustificationToTop(); break;
-  }
-  if (style.background_opacity > 0.0) {
-    p->SetBackgroundColor(style.background.r, style.background.g, style.background.b);
-    p->SetBackgroundOpacity(style.background_opacity);
+  ApplyStyle(p, style);
+  double x = std::round(x_px), y = std::round(y_px);
+  int box[4];
+  if (TextBox(p, text, box)) {
+    PlacedText placed;
+    placed.text = text;
+    auto keep_inside = [&](double* at, int lo, int hi, int side) {
+      const double a = *at + lo, b = *at + hi;
+      if (b - a > side) placed.clipped = true;
+      else if (a < 0) *at -= a, placed.moved = true;
+      else if (b > side) *at -= b - side, placed.moved = true;
+    };
+    keep_inside(&x, box[0], box[1], rect_.w - 1);
+    keep_inside(&y, box[2], box[3], rect_.h - 1);
+    placed.x0 = rect_.x + static_cast<int>(x) + box[0];
+    placed.x1 = rect_.x + static_cast<int>(x) + box[1];
+    placed.y0 = rect_.y + static_cast<int>(y) + box[2];
+    placed.y1 = rect_.y + static_cast<int>(y) + box[3];
+    if (texts_) texts_->push_back(std::move(placed));
   }
   actor->GetPositionCoordinate()->SetCoordinateSystemToViewport();
-  actor->SetPosition(std::round(x_px), std::round(y_px));
+  actor->SetPosition(x, y);
   renderer_->AddActor2D(actor);
+}
+
+Eigen::Vector2i TextSize(const std::string& text, const TextStyle& style) {
+  vtkNew<vtkTextProperty> p;
+  ApplyStyle(p, style);
+  int box[4];
+  if (!TextBox(p, text, box)) return {0, 0};
+  return {box[1] - box[0] + 1, box[3] - box[2] + 1};
 }
 
 }  // namespace beams::render

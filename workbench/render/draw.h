@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "workbench/render/rgb.h"
+#include "workbench/render/text_box.h"
 
 namespace beams::render {
 
@@ -72,20 +73,38 @@ class View {
   // text anchored at a world point, moved by (dx, dy) pixels.
   void Text(const std::string& text, const Eigen::Vector2d& at_m, const TextStyle& style, double dx_px = 0.0,
             double dy_px = 0.0);
-  // text anchored at a viewport pixel.
+  // text anchored at a viewport pixel. Text is measured and moved into the view when it
+  // would cross an edge (text larger than the view is cut); text anchored outside the view
+  // is not drawn.
   void TextPx(const std::string& text, double x_px, double y_px, const TextStyle& style);
+
+  // where every text drawn is listed with its box (null: nowhere).
+  void LogTexts(std::vector<PlacedText>* log) { texts_ = log; }
 
  private:
   vtkSmartPointer<vtkRenderer> renderer_;
   PixelRect rect_;
   Eigen::Vector2d centre_m_;
   double px_per_m_;
+  std::vector<PlacedText>* texts_ = nullptr;
 };
+
+// the size in pixels (width, height) of a text in a style, as the view would draw it.
+Eigen::Vector2i TextSize(const std::string& text, const TextStyle& style);
 
 // points of a circle arc from a0 to a1 (radians, CCW), `n` segments.
 std::vector<Eigen::Vector2d> Arc(const Eigen::Vector2d& centre, double radius_m, double a0, double a1, int n);
 
-// the segments (pairs) of a dashed polyline: `on` long, `off` apart, in the same unit.
-std::vector<std::vector<Eigen::Vector2d>> Dashes(const std::vector<Eigen::Vector2d>& pts, double on, double off);
+// the part of the segment a-b inside the box [lo, hi]: a + t (b - a) for t in [*t0, *t1]
+// (0 <= t0 <= t1 <= 1); false when it misses the box.
+bool ClipSegment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& lo,
+                 const Eigen::Vector2d& hi, double* t0, double* t1);
+
+// the pieces of a polyline that lie inside the box [lo, hi]: dashes `on` long and `off`
+// apart when on > 0 (the pattern starts at the first point and runs along the whole line,
+// so clipping moves no dash), else solid runs. Clipped first: the work grows with the
+// number of points and the length inside the box, never with the length outside it.
+std::vector<std::vector<Eigen::Vector2d>> VisiblePieces(const std::vector<Eigen::Vector2d>& pts, double on, double off,
+                                                        const Eigen::Vector2d& lo, const Eigen::Vector2d& hi);
 
 }  // namespace beams::render

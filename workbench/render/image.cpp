@@ -42,6 +42,10 @@ void PngWarning(png_structp, png_const_charp) {}
 
 }  // namespace
 
+void MakeOpaque(RgbaImage* image) {
+  for (size_t k = 3; k < image->rgba.size(); k += 4) image->rgba[k] = 255;
+}
+
 std::string EncodePng(const RgbaImage& image) {
   std::string out;
   std::string error;

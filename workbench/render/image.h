@@ -21,6 +21,9 @@ struct RgbaImage {
   uint8_t* at(int x, int y) { return rgba.data() + (static_cast<size_t>(y) * width + x) * 4; }
 };
 
+// every pixel's alpha set to 255 (the colours are already composited over the background).
+void MakeOpaque(RgbaImage* image);
+
 // the PNG bytes of an image (8-bit RGBA, default compression).
 std::string EncodePng(const RgbaImage& image);
 

@@ -50,14 +50,16 @@ std::string Fmt(const char* f, double v) {
 }
 
 
-// the pixel sizes of one image: fonts and marks scale with the image height.
+// the pixel sizes of one image: fonts and marks scale with the image, 1 at 1600 x 1100,
+// more slowly than the image itself so that small images keep readable text (8 px at least).
 struct Metrics {
   double s = 1.0;
   int title = 24, body = 15, small = 13, label = 14;
-  int title_h = 64, caption_h = 54, panel_w = 380, pad = 14;
+  int title_h = 64, caption_h = 54, pad = 14;
   double beacon_px = 8.0;
   explicit Metrics(int w, int h) {
-    s = std::clamp(h / 1100.0, 0.85, 1.6);
+    const double k = std::min(w / 1600.0, h / 1100.0);
+    s = std::clamp(0.4 + 0.6 * k, 0.6, 1.6);
     auto px = [&](double v) { return static_cast<int>(std::lround(v * s)); };
     title = px(24);
     body = px(15);
@@ -66,10 +68,46 @@ struct Metrics {
     title_h = px(64);
     caption_h = px(54);
     pad = px(14);
-    panel_w = static_cast<int>(std::lround(std::clamp(0.25 * w, 260.0, 460.0)));
     beacon_px = 8.0 * s;
   }
 };
+
+// `text` in lines no wider than `width_px` in `style`, existing line breaks kept: broken
+// between fields ("   " separates the caption's) where it can, else between words; a word
+// wider than that gets a line of its own.
+std::string Wrap(const std::string& text, const TextStyle& style, double width_px) {
+  auto fits = [&](const std::string& line) { return TextSize(line, style).x() <= width_px; };
+  // greedy: pieces joined by `sep` while the line fits.
+  auto fill = [&](const std::vector<std::string>& pieces, const std::string& sep, std::vector<std::string>* lines) {
+    std::string line;
+    for (const std::string& p : pieces) {
+      if (!line.empty() && fits(line + sep + p)) line += sep + p;
+      else if (line.empty()) line = p;
+      else lines->push_back(line), line = p;
+    }
+    if (!line.empty()) lines->push_back(line);
+  };
+  auto split = [](const std::string& t, const std::string& sep) {
+    std::vector<std::string> out;
+    size_t start = 0;
+    for (size_t at; (at = t.find(sep, start)) != std::string::npos; start = at + sep.size())
+      if (at > start) out.push_back(t.substr(start, at - start));
+    if (start < t.size()) out.push_back(t.substr(start));
+    return out;
+  };
+  std::string out;
+  for (const std::string& para : split(text, "\n")) {
+    std::vector<std::string> fields;
+    fill(split(para, "   "), "   ", &fields);
+    for (const std::string& f : fields) {
+      std::vector<std::string> lines;
+      if (fits(f)) lines.push_back(f);
+      else fill(split(f, " "), " ", &lines);
+      for (const std::string& l : lines) out += (out.empty() ? "" : "\n") + l;
+    }
+  }
+  return out;
+}
 
 // a magnified view of a small region: where it looks, how much it magnifies.
 struct Inset {
@@ -86,7 +124,9 @@ struct Ctx {
   const Metrics& m;
   double heat_lo = 0.0, heat_hi = 1.0;
   bool heat_log = false;
+  bool heat_fixed = false;
   bool inset = false;  // drawing into an inset: no labels, thinner context
+  int legend_px = 13;  // legend font (the small font, smaller when the panel is narrow)
 };
 
 Rgb BeaconColour(int b) { return PaletteColour(b); }
@@ -386,38 +426,58 @@ std::vector<LegendEntry> LegendEntries(const Ctx& c) {
   return e;
 }
 
+// the legend's rows: their height in pixels for a font size.
+double LegendRow(const Ctx& c) { return std::max(22 * c.m.s * c.legend_px / c.m.small, 1.25 * c.legend_px); }
+
+// the width the legend needs at a font size: swatch, gap and the widest entry.
+double LegendWidth(const std::vector<LegendEntry>& entries, const Metrics& m, int font_px) {
+  TextStyle ts;
+  ts.size_px = font_px;
+  double w = 0.0;
+  for (const LegendEntry& e : entries) w = std::max(w, static_cast<double>(TextSize(e.text, ts).x()));
+  return 38 * m.s + w;
+}
+
 // draws the legend from the top `y` down; returns the y below it.
-double DrawLegend(View& page, const Ctx& c, double x, double y, double w) {
+double DrawLegend(View& page, const Ctx& c, double x, double y) {
   const std::vector<LegendEntry> entries = LegendEntries(c);
   if (entries.empty()) return y;
-  const double row = 22 * c.m.s, sw = 28 * c.m.s;
+  const double row = LegendRow(c), sw = 28 * c.m.s;
   TextStyle head;
   head.size_px = c.m.body;
   head.bold = true;
   head.v = VAlign::kTop;
   page.TextPx("Legend", x, y, head);
-  y -= row + 4 * c.m.s;
+  y -= 22 * c.m.s + 4 * c.m.s;
   TextStyle ts;
-  ts.size_px = c.m.small;
+  ts.size_px = c.legend_px;
   ts.v = VAlign::kCentre;
   for (const LegendEntry& e : entries) {
-    const double cy = y - 0.5 * row;
+    const double cy = y - 0.5 * row, hh = std::min(7 * c.m.s, 0.4 * row);
     const Vector2d a{x, cy}, b{x + sw, cy};
     switch (e.kind) {
       case LegendEntry::kLine: page.Line({a, b}, e.colour, 3.0 * c.m.s, 0.5); break;
       case LegendEntry::kDashed: page.Line({a, b}, e.colour, 2.0 * c.m.s, 0.5, 6 * c.m.s); break;
       case LegendEntry::kFill:
-        page.Fill({{x, cy - 7 * c.m.s}, {x + sw, cy - 7 * c.m.s}, {x + sw, cy + 7 * c.m.s}, {x, cy + 7 * c.m.s}}, e.colour,
-                  0.6, 0.5);
+        page.Fill({{x, cy - hh}, {x + sw, cy - hh}, {x + sw, cy + hh}, {x, cy + hh}}, e.colour, 0.6, 0.5);
         break;
       case LegendEntry::kSquare: page.Squares({{x + 0.5 * sw, cy}}, 5.0 * c.m.s, e.colour, 0.5); break;
-      case LegendEntry::kDot: page.Disc({x + 0.5 * sw, cy}, c.m.beacon_px, e.colour, 1.0, 0.5); break;
+      case LegendEntry::kDot: page.Disc({x + 0.5 * sw, cy}, std::min(c.m.beacon_px, 0.45 * row), e.colour, 1.0, 0.5); break;
     }
     page.TextPx(e.text, x + sw + 10 * c.m.s, cy, ts);
     y -= row;
   }
-  (void)w;
   return y - 8 * c.m.s;
+}
+
+// the colour bar's summary under it: the map's figures and where its scale comes from.
+std::string ColourBarNote(const Ctx& c) {
+  const PrecisionSummary& sum = c.frame.map.summary;
+  const std::string scale = c.heat_fixed ? "fixed scale " + Fmt("%g", c.heat_lo) + "-" + Fmt("%g", c.heat_hi) + " mm"
+                                         : "scale of this map, saturating at " + Fmt("%g", c.heat_hi) + " mm";
+  return "mean " + Fmt("%.2f", sum.mean_mm) + " mm, 95 % " + Fmt("%.2f", sum.p95_mm) + " mm, max " + Fmt("%.1f", sum.max_mm) +
+         " mm\n" + Fmt("%.0f", 100.0 * sum.share_under_threshold) + " % of the table under " + Fmt("%g", sum.threshold_mm) +
+         " mm (" + Fmt("%g", c.frame.map.cell_m * 1e3) + " mm cells)\n" + scale;
 }
 
 // a horizontal colour bar with its title and ticks; returns the y below it.
@@ -451,17 +511,13 @@ double DrawColourBar(View& page, const Ctx& c, double x, double y, double w) {
     page.TextPx(Fmt("%g", t), px, y - h - 7 * c.m.s, ts);
   }
   y -= h + 26 * c.m.s;
-  const PrecisionSummary& sum = c.frame.map.summary;
   TextStyle note;
-  note.size_px = c.m.small;
+  note.size_px = c.legend_px;
   note.colour = kMutedInk;
   note.v = VAlign::kTop;
-  page.TextPx("mean " + Fmt("%.2f", sum.mean_mm) + " mm, 95 % " + Fmt("%.2f", sum.p95_mm) + " mm, max " +
-                  Fmt("%.1f", sum.max_mm) + " mm\n" + Fmt("%.0f", 100.0 * sum.share_under_threshold) +
-                  " % of the table under " + Fmt("%g", sum.threshold_mm) + " mm (" + Fmt("%g", c.frame.map.cell_m * 1e3) +
-                  " mm cells)\ncolours saturate at " + Fmt("%g", c.heat_hi) + " mm",
-              x, y, note);
-  return y - 62 * c.m.s;
+  const std::string text = Wrap(ColourBarNote(c), note, w);
+  page.TextPx(text, x, y, note);
+  return y - TextSize(text, note).y() - 10 * c.m.s;
 }
 
 // the insets worth showing: robot 0's ellipse and scatter, the beacon whose window or
@@ -568,6 +624,31 @@ std::string CaptionText(const SceneFrame& f) {
 
 }  // namespace
 
+bool HeatmapRange::Validate(std::string* why) const {
+  if (!set || (std::isfinite(min_mm) && std::isfinite(max_mm) && min_mm >= 0.0 && max_mm > min_mm)) return true;
+  if (why) *why = "heatmap range: expected MIN_MM,MAX_MM with 0 <= MIN_MM < MAX_MM, found " + Fmt("%g", min_mm) + "," + Fmt("%g", max_mm);
+  return false;
+}
+
+HeatScale ChooseHeatScale(const PrecisionMap& map, const HeatmapRange& range) {
+  HeatScale h;
+  if (range.set) {
+    h.lo_mm = range.min_mm;
+    h.hi_mm = range.max_mm;
+    h.log = range.log();
+    h.fixed = true;
+    return h;
+  }
+  double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+  for (double v : map.values_mm)
+    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+  if (!(hi > 0)) lo = 0.1, hi = 1.0;
+  // near-singular cells would stretch the scale: it saturates at 4x the 95th percentile.
+  if (map.summary.p95_mm > 0) hi = std::min(hi, 4.0 * map.summary.p95_mm);
+  ChooseMapRange(lo, hi, &h.lo_mm, &h.hi_mm, &h.log);
+  return h;
+}
+
 bool RenderOptions::Validate(std::string* why) const {
   if (width_px < 320 || height_px < 240 || width_px > 8192 || height_px > 8192) {
     if (why)
@@ -575,7 +656,7 @@ bool RenderOptions::Validate(std::string* why) const {
              std::to_string(height_px);
     return false;
   }
-  return true;
+  return heatmap_range.Validate(why);
 }
 
 bool RenderOptionsFrom(const SceneDef& scene, RenderOptions* options, std::string* why) {
@@ -584,6 +665,9 @@ bool RenderOptionsFrom(const SceneDef& scene, RenderOptions* options, std::strin
   o.height_px = scene.render.height_px;
   o.has_turret = scene.render.has_turret;
   o.turret_rad = scene.render.turret_rad;
+  o.heatmap_range.set = scene.render.has_heatmap_range;
+  o.heatmap_range.min_mm = scene.render.heatmap_min_mm;
+  o.heatmap_range.max_mm = scene.render.heatmap_max_mm;
   if (!ParseLayers(scene.render.layers, LayerSet::Default(), &o.layers, why)) return false;
   *options = o;
   return true;
@@ -596,7 +680,10 @@ OffscreenWindow* SceneRenderer::window() { return window_.get(); }
 
 bool SceneRenderer::Render(const SceneFrame& frame, const RenderOptions& options, RgbaImage* image, std::string* why,
                            RenderStats* stats) {
-  return Compose(frame, options, why, stats) && window_->Render(image, why);
+  if (!Compose(frame, options, why, stats) || !window_->Render(image, why)) return false;
+  // backgrounds are cleared to alpha 0: opaque images cover them, transparent ones keep them.
+  if (!options.transparent) MakeOpaque(image);
+  return true;
 }
 
 bool SceneRenderer::Compose(const SceneFrame& frame, const RenderOptions& options, std::string* why, RenderStats* stats) {
@@ -610,58 +697,84 @@ bool SceneRenderer::Compose(const SceneFrame& frame, const RenderOptions& option
 
   const Metrics m(W, H);
   Ctx c{frame, options, m};
+  c.legend_px = m.small;
   const LayerSet& L = options.layers;
+  const SceneDef& s = frame.scene;
   const bool heat = L.has(Layer::kHeatmap) && frame.has_map;
   if (heat) {
-    double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
-    for (double v : frame.map.values_mm)
-      if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
-    if (!(hi > 0)) lo = 0.1, hi = 1.0;
-    // near-singular cells would stretch the scale: it saturates at 4x the 95th percentile.
-    if (frame.map.summary.p95_mm > 0) hi = std::min(hi, 4.0 * frame.map.summary.p95_mm);
-    ChooseMapRange(lo, hi, &c.heat_lo, &c.heat_hi, &c.heat_log);
+    const HeatScale scale = ChooseHeatScale(frame.map, options.heatmap_range);
+    c.heat_lo = scale.lo_mm;
+    c.heat_hi = scale.hi_mm;
+    c.heat_log = scale.log;
+    c.heat_fixed = scale.fixed;
   }
-  const bool panel = L.has(Layer::kLegend) || L.has(Layer::kInsets) || heat;
-  const int title_h = L.has(Layer::kCaption) ? m.title_h : 0;
-  const int caption_h = L.has(Layer::kCaption) ? m.caption_h : 0;
-  const int panel_w = panel ? m.panel_w : 0;
+  std::vector<PlacedText> texts;
+  std::string note;
+
+  // title and caption: wrapped to the width, their bands as tall as their lines.
+  TextStyle title_style;
+  title_style.size_px = m.title;
+  title_style.bold = true;
+  title_style.v = VAlign::kCentre;
+  TextStyle desc_style;
+  desc_style.size_px = m.body;
+  desc_style.colour = kMutedInk;
+  desc_style.v = VAlign::kCentre;
+  TextStyle cap_style;
+  cap_style.size_px = m.small;
+  cap_style.colour = kMutedInk;
+  cap_style.v = VAlign::kCentre;
+  const double name_w = TextSize(s.name, title_style).x(), desc_x = m.pad + name_w + 18 * m.s;
+  const std::string description = Wrap(s.description, desc_style, W - desc_x - m.pad);
+  const std::string caption = Wrap(CaptionText(frame), cap_style, W - 2.0 * m.pad);
+  const bool captions = L.has(Layer::kCaption);
+  const int title_h =
+      captions ? std::max(m.title_h, static_cast<int>(std::lround(TextSize(description, desc_style).y() + 30 * m.s))) : 0;
+  const int caption_h =
+      captions ? std::max(m.caption_h, static_cast<int>(std::lround(TextSize(caption, cap_style).y() + 24 * m.s))) : 0;
+
+  // the side panel: as wide as the legend needs (a quarter of the image at least, up to
+  // 36 %), the legend's font smaller when even that is too narrow; left out when the table
+  // would keep less than 240 px or the legend would need a font under 8 px.
+  bool panel = L.has(Layer::kLegend) || L.has(Layer::kInsets) || heat;
+  int panel_w = 0;
+  if (panel) {
+    const std::vector<LegendEntry> entries = L.has(Layer::kLegend) ? LegendEntries(c) : std::vector<LegendEntry>{};
+    const double floor_w = std::min(0.25 * W, 460 * m.s), cap_w = 0.36 * W;
+    double need = entries.empty() ? 0.0 : LegendWidth(entries, m, c.legend_px) + 2.0 * m.pad;
+    while (need > cap_w && c.legend_px > 8) need = LegendWidth(entries, m, --c.legend_px) + 2.0 * m.pad;
+    panel_w = static_cast<int>(std::lround(std::min(std::max(need, floor_w), cap_w)));
+    if (need > cap_w || W - panel_w < 240) {
+      panel = false;
+      panel_w = 0;
+      note = "the legend, colour bar and insets are left out at " + std::to_string(W) + "x" + std::to_string(H) +
+             " (the table would be too small); give --size 640x440 or more to see them";
+    }
+  }
 
   // the page: panel, title and caption in window pixels.
   View page(win, W, H, {0, 0, W, H}, {0.5 * W, 0.5 * H}, 1.0, kPaper);
+  page.LogTexts(&texts);
   // the table view: everything that matters, with room for labels around it.
   const PixelRect main{0, caption_h, W - panel_w, H - title_h - caption_h};
-  const SceneDef& s = frame.scene;
   Vector2d lo{0, 0}, hi{s.table.width_m, s.table.height_m};
   for (const BeaconDef& b : s.beacons) lo = lo.cwiseMin(b.pos_m), hi = hi.cwiseMax(b.pos_m);
   for (const RobotDef& r : s.robots)
     lo = lo.cwiseMin(r.pose.pos_m - Vector2d::Constant(r.radius_m)), hi = hi.cwiseMax(r.pose.pos_m + Vector2d::Constant(r.radius_m));
   if ((options.view_max_m.array() > options.view_min_m.array()).all()) lo = options.view_min_m, hi = options.view_max_m;
-  const double mx = 150 * m.s, my = 62 * m.s;
+  // margins for the labels around the table, never more than a fifth of the view.
+  const double mx = std::min(150 * m.s, 0.2 * main.w), my = std::min(62 * m.s, 0.2 * main.h);
   const Vector2d ext = (hi - lo).cwiseMax(1e-3);
   const double ppm = std::min((main.w - 2 * mx) / ext.x(), (main.h - 2 * my) / ext.y());
   View world(win, W, H, main, 0.5 * (lo + hi), ppm, kHall);
+  world.LogTexts(&texts);
   DrawWorld(world, c);
   DrawScaleBar(world, c, kInk);
 
-  // title and caption.
-  if (L.has(Layer::kCaption)) {
-    TextStyle t;
-    t.size_px = m.title;
-    t.bold = true;
-    t.v = VAlign::kCentre;
-    page.TextPx(s.name, m.pad, H - 0.5 * title_h, t);
-    TextStyle d;
-    d.size_px = m.body;
-    d.colour = kMutedInk;
-    d.v = VAlign::kCentre;
-    // description after the name: the name's width is estimated from its length.
-    page.TextPx(s.description.empty() ? std::string("") : s.description,
-                m.pad + 0.62 * m.title * static_cast<double>(s.name.size()) + 18 * m.s, H - 0.5 * title_h, d);
-    TextStyle cap;
-    cap.size_px = m.small;
-    cap.colour = kMutedInk;
-    cap.v = VAlign::kCentre;
-    page.TextPx(CaptionText(frame), m.pad, 0.5 * caption_h, cap);
+  if (captions) {
+    page.TextPx(s.name, m.pad, H - 0.5 * title_h, title_style);
+    if (!description.empty()) page.TextPx(description, desc_x, H - 0.5 * title_h, desc_style);
+    page.TextPx(caption, m.pad, 0.5 * caption_h, cap_style);
   }
 
   // the side panel: legend, colour bar, insets.
@@ -673,31 +786,46 @@ bool SceneRenderer::Compose(const SceneFrame& frame, const RenderOptions& option
               kPanel, 1.0, 0.1);
     page.Line({{px0, double(caption_h)}, {px0, double(H - title_h)}}, {0.8, 0.8, 0.8}, 1.0, 0.2);
     double y = H - title_h - m.pad;
-    if (L.has(Layer::kLegend)) y = DrawLegend(page, c, x, y, w);
+    if (L.has(Layer::kLegend)) y = DrawLegend(page, c, x, y);
     if (heat) y = DrawColourBar(page, c, x, y, w);
     panel_free_top = y;
     if (L.has(Layer::kInsets)) {
       insets = ChooseInsets(c, ppm);
-      const double title_px = 40 * m.s;
+      TextStyle head;
+      head.size_px = m.small;
+      head.bold = true;
+      head.v = VAlign::kBottom;
+      TextStyle detail = head;
+      detail.bold = false;
+      detail.colour = kMutedInk;
+      // each inset's two text lines, wrapped to the panel; the squares share what is left.
+      std::vector<std::string> heads, details;
+      double text_h = 0.0;
+      for (size_t k = 0; k < insets.size(); ++k) {
+        const double half = insets[k].half_m;
+        heads.push_back(Wrap(std::to_string(k + 1) + ". " + insets[k].title + ", magnified x" +
+                                 Fmt("%.0f", (std::min(w, 1e9) / (2.0 * half)) / ppm),
+                             head, w));
+        details.push_back(Wrap(insets[k].detail, detail, w));
+        text_h = std::max(text_h, TextSize(heads.back(), head).y() + TextSize(details.back(), detail).y() + 8 * m.s);
+      }
       const double avail = y - caption_h - m.pad;
       const int n = static_cast<int>(insets.size());
       if (n > 0) {
-        const double side = std::min(w, avail / n - title_px - m.pad);
+        const double side = std::min(w, avail / n - text_h - m.pad);
         if (side < 80) insets.clear();
         for (int k = 0; k < static_cast<int>(insets.size()); ++k) {
           Inset& in = insets[static_cast<size_t>(k)];
           const int sz = static_cast<int>(side), iw = static_cast<int>(w);
-          const int top = static_cast<int>(y - title_px);
+          const int top = static_cast<int>(y - text_h);
           in.rect = {static_cast<int>(x), top - sz, iw, sz};
-          TextStyle ts;
-          ts.size_px = m.small;
-          ts.bold = true;
-          ts.v = VAlign::kBottom;
-          const double mag = (sz / (2.0 * in.half_m)) / ppm;
-          page.TextPx(std::to_string(k + 1) + ". " + in.title + ", magnified x" + Fmt("%.0f", mag), x, top + 20 * m.s, ts);
-          ts.bold = false;
-          ts.colour = kMutedInk;
-          page.TextPx(in.detail, x, top + 4 * m.s, ts);
+          // the magnification of the square actually drawn.
+          const std::string head_text = Wrap(std::to_string(k + 1) + ". " + in.title + ", magnified x" +
+                                                 Fmt("%.0f", (sz / (2.0 * in.half_m)) / ppm),
+                                             head, w);
+          const double detail_h = TextSize(details[static_cast<size_t>(k)], detail).y();
+          page.TextPx(details[static_cast<size_t>(k)], x, top + 3 * m.s, detail);
+          page.TextPx(head_text, x, top + 3 * m.s + detail_h + 3 * m.s, head);
           page.Line({{double(in.rect.x - 1), double(in.rect.y - 1)}, {double(in.rect.x + iw + 1), double(in.rect.y - 1)},
                      {double(in.rect.x + iw + 1), double(in.rect.y + sz + 1)}, {double(in.rect.x - 1), double(in.rect.y + sz + 1)}},
                     kFrameInk, 2.0, 0.6, 0.0, true);
@@ -712,6 +840,7 @@ bool SceneRenderer::Compose(const SceneFrame& frame, const RenderOptions& option
     Ctx ci = c;
     ci.inset = true;
     View v(win, W, H, in.rect, in.centre_m, in.rect.h / (2.0 * in.half_m), kHall);
+    v.LogTexts(&texts);
     DrawWorld(v, ci);
     DrawScaleBar(v, ci, kInk);
     const double h = std::max(in.half_m, world.M(7)), hw = std::max(in.half_m * in.rect.w / in.rect.h, world.M(7));
@@ -735,6 +864,11 @@ bool SceneRenderer::Compose(const SceneFrame& frame, const RenderOptions& option
     stats->main_px_per_m = ppm;
     stats->heat_min_mm = heat ? c.heat_lo : 0.0;
     stats->heat_max_mm = heat ? c.heat_hi : 0.0;
+    stats->heat_log = heat && c.heat_log;
+    stats->heat_fixed = heat && c.heat_fixed;
+    stats->panel = panel;
+    stats->layout_note = note;
+    stats->texts = std::move(texts);
     stats->main_x_px = main.x;
     stats->main_y_px = main.y;
     stats->main_w_px = main.w;
