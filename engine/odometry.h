@@ -1,4 +1,4 @@
-// Wheel odometry simulated from the true motion (issue 7; paper section I-A: odometry is
+// Wheel odometry simulated from the true motion (paper section I-A: odometry is
 // "very accurate for small offsets" but drifts "due to the integration step, uncertainty
 // about the wheelbase, wheel slippage"). At rate_hz the true increment over one period, in
 // the body frame at its start, is read with a random walk on the distance and on the angle
@@ -45,12 +45,5 @@ class Odometry {
   double period_s_ = 0.01;
   int slips_ = 0;
 };
-
-// the covariance of a body-frame increment (dx, dy, dtheta) under an odometry model (the
-// random walks only; scale errors and slips are not in it): what a filter believes.
-Eigen::Matrix3d IncrementCovariance(const OdometryDef& def, const Eigen::Vector3d& increment);
-
-// compose a pose with a body-frame increment (dx, dy, dtheta).
-Pose2 Compose(const Pose2& pose, const Eigen::Vector3d& increment);
 
 }  // namespace beams

@@ -1,4 +1,4 @@
-// Beacon placement (paper section V-B; DESIGN.md "Who uses it"): choose where N beacons go
+// Beacon placement (paper section V-B; docs/design.md "Who uses it"): choose where N beacons go
 // inside an allowed region (the EUROBOT supports' band just outside the table, a simple
 // polygon, or a list of candidate spots) to minimise the worst case, the 95th percentile or
 // the mean of the precision map (engine/precision_map.h), under two constraints everywhere
@@ -15,18 +15,10 @@
 #include <vector>
 
 #include "engine/precision_map.h"
+#include "engine/progress.h"
 #include "engine/scene.h"
 
 namespace beams {
-
-const char* ToString(PlacementObjective objective);
-const char* ToString(PlacementRegion region);
-
-// polygon helpers (table frame): signed area (CCW > 0), simple (no two non-adjacent edges
-// touch), point inside (boundary included).
-double PolygonArea(const std::vector<Eigen::Vector2d>& polygon);
-bool PolygonIsSimple(const std::vector<Eigen::Vector2d>& polygon);
-bool PointInPolygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p);
 
 // the region of a placement definition is usable: false with the reason otherwise.
 bool ValidateRegion(const PlacementDef& def, std::string* why);
@@ -80,10 +72,13 @@ struct PlacementResult {
   PlacementScore best;
   int evaluations = 0;                    // maps computed during the search
   double seconds = 0.0;
+  bool stopped = false;                   // the progress callback asked to stop: best is the best so far
 };
 
 // optimise the placement of the scene's beacons under scene.placement's region.
-PlacementResult OptimizePlacement(const SceneDef& scene, const PlacementOptions& options);
+// `progress` (engine/progress.h) counts the starting placements searched; when it returns
+// false the search stops and the result is the best placement found so far.
+PlacementResult OptimizePlacement(const SceneDef& scene, const PlacementOptions& options, const ProgressFn& progress = {});
 
 // the scene with its beacons moved to `beacons_m` (codes and powers kept, new beacons
 // get the next free code of the family).

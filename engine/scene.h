@@ -1,4 +1,4 @@
-// The scene description (DESIGN.md "The model"): table, beacons, sensor, robots, seed.
+// The scene description (docs/design.md "The model"): table, beacons, sensor, robots, seed.
 // Plain value structs with documented defaults, the paper's values (sections IV-B, IV-D,
 // V-A/B, VII); this is the description (like mjModel), never the state of a run.
 // The JSON format is documented field by field in docs/scene-format.md.
@@ -10,8 +10,10 @@
 #include <string_view>
 #include <vector>
 
-#include "engine/code.h"
+#include "engine/enum_names.h"
 #include "engine/motion_def.h"
+#include "engine/onboard/code.h"
+#include "engine/onboard/geometry.h"
 
 namespace beams {
 
@@ -29,6 +31,9 @@ struct BeaconDef {
   double drift_ppm = 0.0;                // beacon clock error: bit duration * (1 + ppm 1e-6)
 };
 
+// the beacon's code as people name it: "C3" for a family code, else the code's own name.
+std::string CodeLabel(const BeaconDef& beacon);
+
 // which receiver effects are on (each switchable, section VII-E).
 struct ReceiverDef {
   bool and_hypothesis = true;      // bursts shorter than min_burst_fraction * bit are not seen
@@ -38,6 +43,15 @@ struct ReceiverDef {
   bool natural_noise = true;       // jitter of the window edges (threshold crossings)
   bool edge_jitter = true;         // jitter of every edge inside a window
   bool agc = true;                 // AGC-dependent delays of the first and last edge
+
+  // every effect off: the receiver output is the AND of the emission and the window
+  // (section VI-A), the one the closed forms of section VI describe.
+  static ReceiverDef Ideal() {
+    ReceiverDef r;
+    r.and_hypothesis = r.merge_gaps = r.natural_noise = r.edge_jitter = r.agc = false;
+    return r;
+  }
+  bool ideal() const { return !and_hypothesis && !merge_gaps && !natural_noise && !edge_jitter && !agc; }
 };
 
 // natural noise: the threshold crossings at the window edges move; the rising one more
@@ -87,11 +101,6 @@ struct SensorDef {
   double tick_s() const { return 1.0 / timer_hz; }
 };
 
-struct Pose2 {
-  Eigen::Vector2d pos_m{0.0, 0.0};
-  double heading_rad = 0.0;  // counter-clockwise from the table's x axis
-};
-
 struct RobotDef {
   std::string name;
   Pose2 pose;
@@ -107,7 +116,9 @@ enum class BearingVarianceModel {
   kExact,  // the phase average at the beacon's window under the scene's receiver (AND
            // hypothesis), over the spread of the window by the natural noise
 };
-const char* ToString(BearingVarianceModel model);
+inline constexpr NamedValue<BearingVarianceModel> kBearingVarianceModelNames[] = {
+    {BearingVarianceModel::kBound, "bound"}, {BearingVarianceModel::kExact, "exact"}};
+inline const char* ToString(BearingVarianceModel model) { return NameOf(model, kBearingVarianceModelNames); }
 
 // how positions are predicted and estimated (the "positioning" section, engine/pose.h and
 // engine/precision_map.h).
@@ -123,6 +134,12 @@ struct PositioningDef {
 
 enum class PlacementRegion { kBand, kPolygon, kCandidates };
 enum class PlacementObjective { kMax, kP95, kMean };
+inline constexpr NamedValue<PlacementRegion> kPlacementRegionNames[] = {
+    {PlacementRegion::kBand, "band"}, {PlacementRegion::kPolygon, "polygon"}, {PlacementRegion::kCandidates, "candidates"}};
+inline constexpr NamedValue<PlacementObjective> kPlacementObjectiveNames[] = {
+    {PlacementObjective::kMax, "max"}, {PlacementObjective::kP95, "p95"}, {PlacementObjective::kMean, "mean"}};
+inline const char* ToString(PlacementRegion region) { return NameOf(region, kPlacementRegionNames); }
+inline const char* ToString(PlacementObjective objective) { return NameOf(objective, kPlacementObjectiveNames); }
 
 // where beacons may go and what to minimise (the "placement" section, engine/placement.h).
 struct PlacementDef {
@@ -169,7 +186,7 @@ struct SceneDef {
   TrackingDef tracking;                  // `beams track` (engine/track.h)
 };
 
-// the EUROBOT default (DESIGN.md): 3 m x 2 m table, beacons just outside the table at the
+// the EUROBOT default (docs/design.md): 3 m x 2 m table, beacons just outside the table at the
 // two corners of the short side x = 0 and the middle of the short side x = 3, one robot.
 SceneDef DefaultScene();
 

@@ -2,12 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <cstdio>
 
 #include "engine/odometry.h"
 #include "engine/simulate.h"
 #include "engine/trajectory.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 
@@ -35,7 +36,7 @@ double Variance(const SceneDef& scene, int beacon, double distance_m) {
   return std::isfinite(v) ? v : ObservationVariance_rad2(scene, beacon, 0.0);
 }
 double FlooredVariance(const SceneDef& scene, int beacon, double distance_m) {
-  const double floor = scene.tracking.bearing_sigma_floor_rad;
+  const double floor = scene.tracking.ekf.bearing_sigma_floor_rad;
   return Variance(scene, beacon, distance_m) + floor * floor;
 }
 
@@ -62,10 +63,10 @@ class RobotTracker {
       : scene_(scene),
         robot_(robot),
         turns_(turns),
-        trajectory_(scene.robots[static_cast<size_t>(robot)]),
+        trajectory_(scene.robots[static_cast<size_t>(robot)].pose, scene.robots[static_cast<size_t>(robot)].trajectory),
         run_(scene, robot),
         odometry_(scene, robot, trajectory_, duration_s + 3.0 * scene.sensor.turn_s()),
-        ekf_(scene.robots[static_cast<size_t>(robot)].odometry, EkfOptionsFrom(scene)),
+        ekf_(scene.robots[static_cast<size_t>(robot)].odometry, scene.tracking.ekf),
         options_(PoseOptionsFrom(scene)),
         consistency_(options_) {
     consistency_.reject_outliers = false;
@@ -80,15 +81,20 @@ class RobotTracker {
     summary_.slips = odometry_.slips();
   }
 
-  void Run(std::vector<TrackTurn>* out, bool keep) {
+  // false when `go` stopped the run (the turns stepped until then are all consumed).
+  bool Run(std::vector<TrackTurn>* out, bool keep, const std::function<bool(int)>& go) {
     std::vector<TurnRecord> done;
-    for (int k = 0; k < turns_; ++k) {
+    bool stopped = false;
+    for (int k = 0; k < turns_ && !stopped; ++k) {
+      stopped = !go(k);
+      if (stopped) break;
       run_.Step(&done);
       for (const TurnRecord& rec : done) Consume(rec, out, keep);
       done.clear();
     }
     run_.Finish(&done);
     for (const TurnRecord& rec : done) Consume(rec, out, keep);
+    return !stopped;
   }
 
   TrackSummary Summary() const {
@@ -523,7 +529,7 @@ bool TrackOptions::Validate(std::string* why) const {
   return true;
 }
 
-TrackResult Track(const SceneDef& scene, const TrackOptions& options) {
+TrackResult Track(const SceneDef& scene, const TrackOptions& options, const ProgressFn& progress) {
   TrackResult result;
   std::string why;
   if (!options.Validate(&why)) {
@@ -539,7 +545,7 @@ TrackResult Track(const SceneDef& scene, const TrackOptions& options) {
                      std::to_string(options.robot);
     return result;
   }
-  const EkfOptions ekf = EkfOptionsFrom(scene);
+  const EkfOptions ekf = scene.tracking.ekf;
   if (!ekf.Validate(&why)) {
     result.message = "tracking: " + why;
     return result;
@@ -547,7 +553,7 @@ TrackResult Track(const SceneDef& scene, const TrackOptions& options) {
   // how long: the option, the scene's tracking section, else the longest trajectory.
   double duration = options.duration_s > 0.0 ? options.duration_s : scene.tracking.duration_s;
   if (!(duration > 0.0))
-    for (const RobotDef& r : scene.robots) duration = std::max(duration, Trajectory(r).duration_s());
+    for (const RobotDef& r : scene.robots) duration = std::max(duration, Trajectory(r.pose, r.trajectory).duration_s());
   const double turn_s = scene.sensor.turn_s();
   // the run's size, checked before anything is allocated.
   double readings = 0.0;
@@ -574,13 +580,18 @@ TrackResult Track(const SceneDef& scene, const TrackOptions& options) {
   result.duration_s = std::max(duration, turn_s);
 
   std::vector<SummarySums> sums;
-  for (size_t r = 0; r < scene.robots.size(); ++r) {
+  const int64_t total = static_cast<int64_t>(tracked) * result.turns_per_robot;
+  int64_t before = 0;  // robot-turns of the robots already tracked
+  for (size_t r = 0; r < scene.robots.size() && !result.stopped; ++r) {
     if (options.robot >= 0 && static_cast<int>(r) != options.robot) continue;
     RobotTracker tracker(scene, static_cast<int>(r), result.duration_s, result.turns_per_robot);
-    tracker.Run(&result.turns, options.keep_turns);
+    result.stopped = !tracker.Run(&result.turns, options.keep_turns,
+                                  [&](int k) { return !progress || progress(before + k, total); });
     result.robots.push_back(tracker.Summary());
     sums.push_back(tracker.sums());
+    before += result.turns_per_robot;
   }
+  if (progress && !result.stopped) progress(total, total);
   result.all = Merge(result.robots, sums);
   result.ok = true;
   result.message = "ok";

@@ -1,4 +1,4 @@
-// Positioning while moving (issue 7; paper section VII-F: "the rotation is responsible for
+// Positioning while moving (paper section VII-F: "the rotation is responsible for
 // the most part of the error", and correcting the angles for the motion "is the task of the
 // positioning algorithm"). Every robot of a scene follows its trajectory; its sweep, decoder
 // (engine/simulate.h) and odometry (engine/odometry.h) run over the match, and three
@@ -18,8 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/ekf.h"
+#include "engine/onboard/ekf.h"
 #include "engine/pose.h"
+#include "engine/progress.h"
 #include "engine/scene.h"
 
 namespace beams {
@@ -108,16 +109,19 @@ struct TrackResult {
   std::vector<TrackTurn> turns;        // robot-major, then turn order (keep_turns)
   std::vector<TrackSummary> robots;    // one per tracked robot
   TrackSummary all;                    // every tracked robot together
+  bool stopped = false;                // the progress callback asked to stop: summaries cover the turns run
 };
 
-// what one run may hold (issue 8: limits), refused up front with a message: the odometry
+// what one run may hold (engine/scene.h limits), refused up front with a message: the odometry
 // readings of the tracked robots (duration x rate_hz each, ~64 bytes a reading, kept for
 // the re-referencing), and the per-turn records kept for the output (~2.6 kB a robot-turn
 // with its JSON; keep_turns = false keeps none).
 inline constexpr double kMaxOdometryReadings = 1e7;
 inline constexpr double kMaxKeptTrackTurns = 2e5;
 
-TrackResult Track(const SceneDef& scene, const TrackOptions& options = {});
+// `progress` (engine/progress.h) counts robot-turns; when it returns false the run stops
+// there and the summaries cover the turns run so far.
+TrackResult Track(const SceneDef& scene, const TrackOptions& options = {}, const ProgressFn& progress = {});
 
 // the instant a turn's estimates refer to: the middle of the turn.
 inline double TrackInstant_s(double turn_start_s, const SensorDef& sensor) { return turn_start_s + 0.5 * sensor.turn_s(); }

@@ -1,4 +1,4 @@
-// A robot's motion in continuous time (issue 7; paper section VII-F: "the robot motion has
+// A robot's motion in continuous time (paper section VII-F: "the robot motion has
 // the effect of modifying the real turning speed of the sensor"). A trajectory is a list of
 // closed-form pieces compiled from the scene's waypoints or segments (engine/motion_def.h):
 // straight legs at constant world velocity with a linearly changing heading, turns in
@@ -10,7 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/scene.h"
+#include "engine/motion_def.h"
+#include "engine/onboard/geometry.h"
 
 namespace beams {
 
@@ -39,8 +40,8 @@ class Trajectory {
  public:
   // standing at `pose` forever.
   explicit Trajectory(const Pose2& pose = Pose2{});
-  // a robot's motion from its start pose (its TrajectoryDef must be valid, see Validate).
-  explicit Trajectory(const RobotDef& robot);
+  // the motion from a start pose (`def` must be valid, see ValidateTrajectory).
+  Trajectory(const Pose2& start, const TrajectoryDef& def);
 
   MotionState At(double t_s) const;
   Pose2 PoseAt(double t_s) const { return At(t_s).pose; }

@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/decoder.h"
+#include "engine/onboard/decoder.h"
 #include "engine/statistics.h"
 
 namespace beams {
@@ -153,6 +153,26 @@ TEST(CodeDesign, PaperFamilyOfFiveIsTheUniqueOptimum) {
     EXPECT_GT(r.front[i].max_bound_rad2, r.front[i - 1].max_bound_rad2);
     EXPECT_LT(r.front[i].bits, r.front[i - 1].bits);
   }
+}
+
+TEST(CodeDesign, ProgressCountsPairsAndCanStopTheSearch) {
+  int64_t last = -1, total = 0;
+  const DesignResult full = DesignFamilies(5, Rules(12), kOmega, [&](int64_t done, int64_t t) {
+    EXPECT_GE(done, last);
+    last = done;
+    total = t;
+    return true;
+  });
+  ASSERT_TRUE(full.ok);
+  EXPECT_FALSE(full.stopped);
+  // the pairs among all candidates.
+  EXPECT_EQ(total, full.candidates * (full.candidates - 1) / 2);
+  // stopped at once: nothing searched, nothing compared.
+  const DesignResult none = DesignFamilies(5, Rules(12), kOmega, [](int64_t, int64_t) { return false; });
+  ASSERT_TRUE(none.ok);
+  EXPECT_TRUE(none.stopped);
+  EXPECT_TRUE(none.front.empty());
+  EXPECT_FALSE(none.paper_considered);
 }
 
 TEST(CodeDesign, ParetoFrontMatchesBruteForceOverPairs) {

@@ -8,24 +8,10 @@
 
 #include <cmath>
 
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 namespace {
-
-constexpr double kTolerance = 1e-12;
-
-TEST(Placement, PolygonHelpers) {
-  const std::vector<Eigen::Vector2d> square = {{0, 0}, {2, 0}, {2, 2}, {0, 2}};
-  EXPECT_NEAR(PolygonArea(square), 4.0, kTolerance);
-  EXPECT_TRUE(PolygonIsSimple(square));
-  EXPECT_TRUE(PointInPolygon(square, {1, 1}));
-  EXPECT_TRUE(PointInPolygon(square, {2, 1}));  // boundary
-  EXPECT_FALSE(PointInPolygon(square, {3, 1}));
-  const std::vector<Eigen::Vector2d> bowtie = {{0, 0}, {2, 2}, {2, 0}, {0, 2}};
-  EXPECT_FALSE(PolygonIsSimple(bowtie));
-  EXPECT_NEAR(PolygonArea(bowtie), 0.0, kTolerance);
-}
 
 TEST(Placement, ValidateRegion) {
   PlacementDef d;
@@ -105,6 +91,32 @@ TEST(Placement, OptimiserNeverWorseAndFeasible) {
     // the optimum's own score, recomputed.
     EXPECT_DOUBLE_EQ(ScorePlacement(s, r.best_m, obj, 0.05).objective_mm, r.best.objective_mm);
   }
+}
+
+TEST(Placement, ProgressCountsStartsAndCanStopTheSearch) {
+  SceneDef s = DefaultScene();
+  PlacementOptions o;
+  o.search_grid_m = 0.1;
+  o.final_grid_m = 0.05;
+  int64_t last_done = -1, last_total = -1;
+  const PlacementResult full = OptimizePlacement(s, o, [&](int64_t done, int64_t total) {
+    EXPECT_GE(done, last_done);
+    last_done = done;
+    last_total = total;
+    return true;
+  });
+  ASSERT_EQ(full.status, PlacementStatus::kOk) << full.message;
+  EXPECT_FALSE(full.stopped);
+  // the scene's own placement plus o.starts spreads, all searched.
+  EXPECT_EQ(last_total, o.starts + 1);
+  EXPECT_EQ(last_done, last_total);
+  // stopped during the second start: fewer maps, the best so far, never worse than the start.
+  const PlacementResult part = OptimizePlacement(s, o, [](int64_t done, int64_t) { return done < 1; });
+  ASSERT_EQ(part.status, PlacementStatus::kOk) << part.message;
+  EXPECT_TRUE(part.stopped);
+  EXPECT_LT(part.evaluations, full.evaluations);
+  EXPECT_LE(part.best.objective_mm, part.start.objective_mm);
+  EXPECT_GE(part.best.objective_mm, full.best.objective_mm);
 }
 
 TEST(Placement, CollisionMarginKeepsPairsApart) {

@@ -9,14 +9,14 @@
 #include <cmath>
 
 #include "engine/optics.h"
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 namespace {
 
 double Deg2(double rad2) { return RadToDeg(RadToDeg(rad2)); }
 
-// acceptance of issue 5: 5 % of the paper's simulated bias, 10 % of its max variance.
+// acceptance (docs/validation.md): 5 % of the paper's simulated bias, 10 % of its max variance.
 constexpr double kBiasTolerance = 0.05;
 constexpr double kVarianceTolerance = 0.10;
 
@@ -144,13 +144,28 @@ TEST(Study, ProgressIsReportedOncePerWindow) {
   o.turns = 5;
   int calls = 0, last = 0;
   const StudyResult r = RunStudy(IdealSensor(SensorDef{}), *NamedCode("C5"), PaperWindows_rad(SensorDef{}, 9), o,
-                                 [&](int done) {
+                                 [&](int64_t done, int64_t total) {
                                    ++calls;
-                                   last = done;
+                                   last = static_cast<int>(done);
+                                   EXPECT_EQ(total, 9);
+                                   return true;
                                  });
   ASSERT_TRUE(r.ok);
+  EXPECT_FALSE(r.stopped);
   EXPECT_EQ(calls, 9);
   EXPECT_EQ(last, 9);
+}
+
+TEST(Study, ProgressCanStopTheStudy) {
+  StudyOptions o;
+  o.turns = 5;
+  o.threads = 1;
+  const StudyResult r = RunStudy(IdealSensor(SensorDef{}), *NamedCode("C5"), PaperWindows_rad(SensorDef{}, 9), o,
+                                 [](int64_t done, int64_t) { return done < 3; });
+  ASSERT_TRUE(r.ok);
+  EXPECT_TRUE(r.stopped);
+  // one worker: the third window asks to stop, the six after it never run.
+  for (size_t i = 0; i < r.windows.size(); ++i) EXPECT_EQ(r.windows[i].turns, i < 3 ? 5 : 0) << "window " << i;
 }
 
 TEST(Study, BadOptionsAreRefused) {

@@ -11,7 +11,7 @@
 
 #include <cmath>
 
-#include "engine/units.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 namespace {
@@ -56,6 +56,26 @@ TEST(Track, StandingRobotEveryMethodWithinMillimetres) {
     }
     EXPECT_GE(t.time_s, 0.5 * s.sensor.turn_s());
   }
+}
+
+TEST(Track, ProgressCountsTurnsAndCanStopTheRun) {
+  const SceneDef s = FourBeacons();
+  int64_t last = 0, total = 0;
+  const TrackResult full = Track(s, {}, [&](int64_t done, int64_t t) {
+    last = done;
+    total = t;
+    return true;
+  });
+  ASSERT_TRUE(full.ok);
+  EXPECT_FALSE(full.stopped);
+  EXPECT_EQ(total, full.turns_per_robot);
+  EXPECT_EQ(last, total);
+  // stopped before turn 10: ten turns run, and the summary counts exactly those.
+  const TrackResult part = Track(s, {}, [](int64_t done, int64_t) { return done < 10; });
+  ASSERT_TRUE(part.ok);
+  EXPECT_TRUE(part.stopped);
+  EXPECT_EQ(part.all.turns, 10);
+  EXPECT_EQ(part.turns.size(), 10u);
 }
 
 TEST(Track, TurningInPlaceRawErrsByTheRotationAndCompensationRemovesIt) {

@@ -8,8 +8,8 @@
 #include <cstdlib>
 
 #include "engine/pose.h"
-#include "engine/total.h"
-#include "engine/units.h"
+#include "engine/onboard/total.h"
+#include "engine/onboard/units.h"
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
 
@@ -104,7 +104,7 @@ int RunTriangulate(const TriangulateOptions& opt) {
                       "message      {}\n",
                       cell(x), cell(y), cell(heading_deg), cell(reliability), status, method, message);
   }
-  std::fwrite(out.data(), 1, out.size(), stdout);
+  WriteStdout(out);
   return ok ? kExitOk : kExitFailure;
 }
 

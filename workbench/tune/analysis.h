@@ -1,10 +1,10 @@
-// What `beams tune` shows about the scene being edited (issue 6 items 1-2): the frame of
+// What `beams tune` shows about the scene being edited: the frame of
 // the scene layer (workbench/render/scene_frame.h: turns, rays, ellipses, heatmap) kept up
 // to date incrementally — the robots' turns are simulated again only when a beacon, a
 // robot or the optics changed, the precision map (engine/precision_map.h) only when the
 // beacons or the optics changed — and the HUD numbers: worst / 95 % / mean predicted
 // 1-sigma position error over the table (the same map as `beams map`), beacons in range of
-// each robot and code collisions (engine/pose.h WindowsMerge). While a drag is going on
+// each robot and code collisions (engine/sweep.h PairsInRange). While a drag is going on
 // the map may be computed on a coarser grid; the HUD says which grid it shows.
 #pragma once
 
