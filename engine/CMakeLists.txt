@@ -6,6 +6,7 @@ add_library(beams_engine STATIC
   code_design.cpp
   enum_names.cpp
   json_reader.cpp
+  number_format.cpp
   odometry.cpp
   onboard_defs.cpp
   optics.cpp

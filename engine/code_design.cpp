@@ -5,6 +5,7 @@
 #include <functional>
 #include <unordered_map>
 
+#include "engine/number_format.h"
 #include "engine/statistics.h"
 
 namespace beams {
@@ -254,9 +255,9 @@ bool DescribeCode(const Code& code, const CodeRules& rules, double omega, Candid
       on.push_back(r.bits);
       const double burst = r.bits * rules.bit_s;
       if (burst < rules.min_burst_s - 1e-12 || burst > rules.max_burst_s + 1e-12)
-        problem("a burst of " + std::to_string(r.bits) + " bits (" + std::to_string(burst * 1e6) +
-                " us) is outside the receiver's " + std::to_string(rules.min_burst_s * 1e6) + "-" +
-                std::to_string(rules.max_burst_s * 1e6) + " us");
+        problem("a burst of " + std::to_string(r.bits) + " bits (" + FormatSignificant(burst * 1e6) +
+                " us) is outside the receiver's " + FormatSignificant(rules.min_burst_s * 1e6) + "-" +
+                FormatSignificant(rules.max_burst_s * 1e6) + " us");
     } else {
       if (off != 0 && r.bits != off) equal = false;
       off = std::max(off, r.bits);

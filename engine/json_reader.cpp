@@ -3,17 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/number_format.h"
+
 namespace beams {
 
 namespace {
 
 const nlohmann::json kEmptyObject = nlohmann::json::object();
-
-std::string FormatNumber(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
 
 }  // namespace
 
@@ -26,7 +22,7 @@ std::string JsonReader::Child(const char* key) const { return path_.empty() ? ke
 std::string JsonReader::Describe(const nlohmann::json& v) {
   if (v.is_null()) return "null";
   if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
-  if (v.is_number()) return FormatNumber(v.get<double>());
+  if (v.is_number()) return FormatSignificant(v.get<double>());
   if (v.is_string()) return "the string \"" + v.get<std::string>() + "\"";
   if (v.is_array()) return "an array";
   return "an object";
@@ -47,9 +43,9 @@ double JsonReader::Number(const char* key, double def, double min, double max) {
   const nlohmann::json* v = Raw(key);
   if (!v) return def;
   std::string range = "a number";
-  if (std::isfinite(min) && std::isfinite(max)) range += " in [" + FormatNumber(min) + ", " + FormatNumber(max) + "]";
-  else if (std::isfinite(min)) range += " >= " + FormatNumber(min);
-  else if (std::isfinite(max)) range += " <= " + FormatNumber(max);
+  if (std::isfinite(min) && std::isfinite(max)) range += " in [" + FormatSignificant(min) + ", " + FormatSignificant(max) + "]";
+  else if (std::isfinite(min)) range += " >= " + FormatSignificant(min);
+  else if (std::isfinite(max)) range += " <= " + FormatSignificant(max);
   if (!v->is_number()) throw JsonError{Child(key), range, Describe(*v)};
   const double x = v->get<double>();
   if (!std::isfinite(x)) throw JsonError{Child(key), "a finite number", Describe(*v)};

@@ -9,6 +9,7 @@
 
 #include "engine/grid.h"
 #include "engine/json_reader.h"
+#include "engine/number_format.h"
 #include "engine/onboard/units.h"
 #include "engine/trajectory.h"
 
@@ -71,7 +72,7 @@ void ParseSensor(JsonReader r, SensorDef* d) {
   // the timer must tick at least once per bit, or no duration can be measured.
   if (d->bit_s * d->timer_hz < 2.0)
     throw JsonError{r.Child("bit_us"), "a bit lasting at least 2 timer ticks",
-                    std::to_string(SToUs(d->bit_s)) + " us at " + std::to_string(d->timer_hz) + " Hz"};
+                    FormatSignificant(SToUs(d->bit_s)) + " us at " + FormatSignificant(d->timer_hz) + " Hz"};
 }
 
 BeaconDef ParseBeacon(JsonReader r, int index, int nc) {
@@ -138,8 +139,8 @@ void ParseTrajectory(JsonReader r, const RobotDef& robot, TrajectoryDef* d) {
   // a leg that turns while it drives must not turn faster than the solver allows.
   const double rate = Trajectory(robot.pose, *d).max_yaw_rate_rad_per_s();
   if (rate > kMaxYawRate_rad_per_s * (1.0 + 1e-12))
-    throw JsonError{r.Child("waypoints"), "legs turning at most " + std::to_string(max_rate_deg) + " deg/s",
-                    "a leg turning at " + std::to_string(RadToDeg(rate)) + " deg/s"};
+    throw JsonError{r.Child("waypoints"), "legs turning at most " + FormatSignificant(max_rate_deg) + " deg/s",
+                    "a leg turning at " + FormatSignificant(RadToDeg(rate)) + " deg/s"};
 }
 
 void ParseOdometry(JsonReader r, OdometryDef* d) {
@@ -177,8 +178,8 @@ IrSourceDef ParseIrSource(JsonReader r, int index) {
   d.burst_max_s = UsToS(r.Number("burst_max_us", SToUs(d.burst_max_s), 0.1, 1e5));
   r.Finish();
   if (d.burst_max_s < d.burst_min_s)
-    throw JsonError{r.Child("burst_max_us"), "a value >= burst_min_us (" + std::to_string(SToUs(d.burst_min_s)) + ")",
-                    std::to_string(SToUs(d.burst_max_s))};
+    throw JsonError{r.Child("burst_max_us"), "a value >= burst_min_us (" + FormatSignificant(SToUs(d.burst_min_s)) + ")",
+                    FormatSignificant(SToUs(d.burst_max_s))};
   return d;
 }
 
@@ -255,8 +256,8 @@ void ParsePlacement(JsonReader r, PlacementDef* d) {
   d->band_inner_m = 1e-3 * r.Number("band_inner_mm", 1e3 * d->band_inner_m, 0.0, 1e5);
   d->band_outer_m = 1e-3 * r.Number("band_outer_mm", 1e3 * d->band_outer_m, 0.0, 1e5);
   if (!(d->band_outer_m > d->band_inner_m))
-    throw JsonError{r.Child("band_outer_mm"), "a value above band_inner_mm (" + std::to_string(1e3 * d->band_inner_m) + ")",
-                    std::to_string(1e3 * d->band_outer_m)};
+    throw JsonError{r.Child("band_outer_mm"), "a value above band_inner_mm (" + FormatSignificant(1e3 * d->band_inner_m) + ")",
+                    FormatSignificant(1e3 * d->band_outer_m)};
   d->polygon_m = ParsePoints(r, "polygon");
   d->candidates_m = ParsePoints(r, "candidates");
   const bool polygon = d->region == PlacementRegion::kPolygon, candidates = d->region == PlacementRegion::kCandidates;
@@ -343,11 +344,7 @@ void ParseTop(const nlohmann::json& doc, SceneDef* s) {
 
 // a number converted at the edge, rounded to 12 significant digits so that unit
 // conversions do not leave 113.09999999999998 in a file.
-double Clean(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.12g", v);
-  return std::strtod(buf, nullptr);
-}
+double Clean(double v) { return RoundSignificant(v, 12); }
 
 nlohmann::ordered_json TrajectoryToJson(const TrajectoryDef& t) {
   nlohmann::ordered_json j;

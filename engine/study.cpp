@@ -8,6 +8,7 @@
 
 #include "engine/onboard/decoder.h"
 #include "engine/onboard_defs.h"
+#include "engine/number_format.h"
 #include "engine/optics.h"
 #include "engine/rng.h"
 #include "engine/sweep.h"
@@ -166,7 +167,7 @@ StudyResult RunStudy(const SensorDef& sensor, const Code& code, const std::vecto
   }
   for (double w : windows_rad) {
     if (!(w > 0.0) || !(w < kPi) || !std::isfinite(w)) {
-      result.message = "windows: expected windows in (0, 180) deg, found " + std::to_string(RadToDeg(w));
+      result.message = "windows: expected windows in (0, 180) deg, found " + FormatSignificant(RadToDeg(w));
       return result;
     }
   }

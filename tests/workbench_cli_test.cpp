@@ -4,7 +4,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <cmath>
 #include <map>
+#include <sstream>
 
 #include "tests/cli_runner.h"
 
@@ -50,6 +52,73 @@ TEST(SimulateCli, TableAndCsv) {
   r = RunBeams({"simulate", kScene, "--turns", "2", "--format", "csv"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(Lines(r.out)[0].rfind("turn,robot,beacon,status,true_deg", 0), 0u);
+}
+
+// the numbers of a table column: each has exactly `decimals` decimals.
+void ExpectDecimals(const std::vector<std::string>& column, int decimals, const std::string& what) {
+  for (const std::string& v : column) {
+    const size_t dot = v.find('.');
+    ASSERT_NE(dot, std::string::npos) << what << ": " << v;
+    EXPECT_EQ(v.size() - dot - 1, static_cast<size_t>(decimals)) << what << ": " << v;
+  }
+}
+
+// the whitespace-separated cells of a table's lines, by header name.
+std::map<std::string, std::vector<std::string>> Columns(const std::string& table) {
+  std::map<std::string, std::vector<std::string>> out;
+  std::vector<std::string> header;
+  for (const std::string& line : Lines(table)) {
+    std::istringstream in(line);
+    std::vector<std::string> cells;
+    for (std::string c; in >> c;) cells.push_back(c);
+    if (header.empty()) header = cells;
+    else
+      for (size_t k = 0; k < header.size() && k < cells.size(); ++k) out[header[k]].push_back(cells[k]);
+  }
+  return out;
+}
+
+TEST(SimulateCli, TableColumnsHaveTheirUnitsDecimalsJsonFullPrecision) {
+  // R1 at (1, 0.7) heading 30 deg sees B1 at (-0.062, -0.062): its true bearing, by hand.
+  const double true_deg = std::atan2(-0.762, -1.062) * 180.0 / M_PI - 30.0 + 360.0;
+  testing::CliResult r = RunBeams({"simulate", kScene, "--turns", "3"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto cols = Columns(r.out);
+  for (const char* deg : {"true_deg", "phi_r_deg", "phi_f_deg", "phi_b_deg", "phi_w_deg", "error_deg"}) {
+    ASSERT_EQ(cols[deg].size(), 9u) << deg << " (a unit in every header)";
+    ExpectDecimals(cols[deg], 4, deg);
+  }
+  char expected[32];
+  std::snprintf(expected, sizeof expected, "%.4f", true_deg);
+  EXPECT_EQ(cols["true_deg"][0], expected);
+  // JSON: the same bearing to the last bit.
+  r = RunBeams({"simulate", kScene, "--turns", "1", "--format", "json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NEAR(nlohmann::json::parse(Lines(r.out)[0])["true_deg"].get<double>(), true_deg, 1e-12);
+  // the summary: error mean and sigma in degrees, 4 decimals.
+  r = RunBeams({"simulate", kScene, "--turns", "50", "--summary"});
+  cols = Columns(r.out);
+  ExpectDecimals(cols["mean_err_deg"], 4, "mean_err_deg");
+  ExpectDecimals(cols["std_err_deg"], 4, "std_err_deg");
+}
+
+TEST(Tables, EveryColumnHasTheDecimalsOfItsUnit) {
+  // locate: metres 4, mm 2, degrees 4.
+  auto cols = Columns(RunBeams({"locate", kScene, "--turns", "3"}).out);
+  for (const char* m : {"x_m", "y_m", "true_x_m", "true_y_m"}) ExpectDecimals(cols[m], 4, m);
+  for (const char* mm : {"err_mm", "a_mm", "b_mm"}) ExpectDecimals(cols[mm], 2, mm);
+  for (const char* deg : {"head_deg", "true_deg", "ang_deg"}) ExpectDecimals(cols[deg], 4, deg);
+  // track's summary.
+  const std::string track = RunBeams({"track", SourcePath("scenes/match.json"), "--summary", "--duration", "1"}).out;
+  cols = Columns(track.substr(0, track.find("\n\n")));
+  for (const char* mm : {"rms_mm", "rot_rms_mm", "max_mm"}) ExpectDecimals(cols[mm], 2, mm);
+  for (const char* deg : {"rms_deg", "rot_rms_deg"}) ExpectDecimals(cols[deg], 4, deg);
+  // codes check: no "739.200000 us", a variance bound in deg^2 with 6 decimals.
+  const testing::CliResult codes = RunBeams({"codes", "check", "C5", "11111111111111111111111110"});
+  EXPECT_NE(codes.out.find("a burst of 25 bits (770 us) is outside the receiver's 22-500 us"), std::string::npos)
+      << codes.out;
+  EXPECT_NE(codes.out.find("p0 0.1667 bound 0.000343 deg2 ok"), std::string::npos) << codes.out;
+  EXPECT_EQ(codes.out.find("00000 "), std::string::npos) << codes.out;
 }
 
 TEST(SimulateCli, SummaryCountsEveryTurn) {

@@ -1,10 +1,14 @@
 #include "workbench/cli_common.h"
 
+#include "engine/number_format.h"
+#include "engine/onboard/units.h"
+
 #include <signal.h>
 #include <unistd.h>
 
 #include <array>
 #include <atomic>
+#include <cmath>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -225,10 +229,14 @@ void AddFormatOption(CLI::App* cmd, Format* format, bool with_csv) {
       ->default_str("table");
 }
 
-std::string Num(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
+std::string TableNum(double v, int decimals) { return std::isfinite(v) ? FormatFixed(v, decimals) : "-"; }
+
+std::string CsvNum(double v) { return std::isfinite(v) ? FormatJson(v) : ""; }
+
+std::string TableHeadingDeg(double heading_rad) {
+  double deg = RadToDeg(WrapTwoPi(heading_rad));
+  if (deg >= 360.0 - 0.5 * std::pow(10.0, -kDegDecimals)) deg -= 360.0;
+  return TableNum(deg, kDegDecimals);
 }
 
 }  // namespace beams::cli

@@ -99,7 +99,24 @@ void WriteStdout(std::string_view text);
 // the end of every command (main): stdout flushed; false and *why if any of it was lost.
 bool FlushStdout(std::string* why);
 
-// %g-like formatting with a fixed number of significant digits.
-std::string Num(double v, int digits = 6);
+// Numbers in tables (README.md "Numbers"): every column has the fixed decimals of its
+// unit, so that columns line up and can be recomputed from each other; JSON and CSV keep
+// full precision (engine/number_format.h FormatJson).
+inline constexpr int kDegDecimals = 4;      // angles, deg (0.0001 deg = 0.36 arcsec)
+inline constexpr int kDeg2Decimals = 6;     // angle variances, deg^2
+inline constexpr int kMDecimals = 4;        // positions, m (0.1 mm)
+inline constexpr int kMmDecimals = 2;       // position errors, mm
+inline constexpr int kSDecimals = 3;        // times, s
+inline constexpr int kUsDecimals = 1;       // durations, us
+inline constexpr int kDegPerSDecimals = 1;  // turn rates, deg/s
+inline constexpr int kMpsDecimals = 3;      // speeds, m/s
+inline constexpr int kPercentDecimals = 1;  // shares, %
+inline constexpr int kRatioDecimals = 4;    // probabilities and other plain ratios
+// a table cell: v with `decimals` decimals, "-" when it does not exist (not finite).
+std::string TableNum(double v, int decimals);
+// a CSV cell: full precision, empty when it does not exist.
+std::string CsvNum(double v);
+// a heading in [0, 360) deg with kDegDecimals (359.99999 shows as 0.0000, never 360.0000).
+std::string TableHeadingDeg(double heading_rad);
 
 }  // namespace beams::cli

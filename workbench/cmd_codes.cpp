@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "engine/code_design.h"
+#include "engine/number_format.h"
 #include "engine/optics.h"
 #include "engine/statistics.h"
 #include "engine/onboard/units.h"
@@ -78,19 +79,20 @@ std::string FamilyJson(const FamilyDesign& f) {
   std::string codes;
   for (const CandidateCode& c : f.codes) {
     if (!codes.empty()) codes += ",";
-    codes += fmt::format("{{\"bits\":\"{}\",\"p0\":{},\"bound_deg2\":{}}}", BitString(c.code), Num(c.p0, 9),
-                         Num(RadToDeg(RadToDeg(c.bound_rad2)), 9));
+    codes += fmt::format("{{\"bits\":\"{}\",\"p0\":{},\"bound_deg2\":{}}}", BitString(c.code), FormatJson(c.p0),
+                         FormatJson(RadToDeg(RadToDeg(c.bound_rad2))));
   }
   return fmt::format("{{\"max_bound_deg2\":{},\"mean_bound_deg2\":{},\"bits_needed\":{},\"codes\":[{}]}}",
-                     Num(RadToDeg(RadToDeg(f.max_bound_rad2)), 9), Num(RadToDeg(RadToDeg(f.mean_bound_rad2)), 9),
+                     FormatJson(RadToDeg(RadToDeg(f.max_bound_rad2))), FormatJson(RadToDeg(RadToDeg(f.mean_bound_rad2))),
                      f.bits, codes);
 }
 
 std::string FamilyLine(const FamilyDesign& f, double bit_deg) {
   std::string codes;
   for (const CandidateCode& c : f.codes) codes += (codes.empty() ? "" : " ") + BitString(c.code);
-  return fmt::format("{:>12} {:>12} {:>5} {:>7}  {}", Num(RadToDeg(RadToDeg(f.max_bound_rad2)), 4),
-                     Num(RadToDeg(RadToDeg(f.mean_bound_rad2)), 4), f.bits, Num(f.bits * bit_deg, 3), codes);
+  return fmt::format("{:>14} {:>14} {:>5} {:>9}  {}", TableNum(RadToDeg(RadToDeg(f.max_bound_rad2)), kDeg2Decimals),
+                     TableNum(RadToDeg(RadToDeg(f.mean_bound_rad2)), kDeg2Decimals), f.bits, TableNum(f.bits * bit_deg, kDegDecimals),
+                     codes);
 }
 
 struct DesignOptions {
@@ -128,14 +130,15 @@ int RunDesign(const DesignOptions& opt) {
         "\"smallest_window_bits\":{}}}\n",
         r.beacons, length, r.candidates, r.pairs_evaluated, front, r.paper_considered ? FamilyJson(r.paper) : "null",
         r.paper_considered ? (r.paper_optimal ? "true" : "false") : "null", r.paper_considered ? r.paper_rivals : 0,
-        better, std::isfinite(smallest) ? Num(smallest, 6) : "null");
+        better, FormatJson(smallest));
   } else {
     out += fmt::format("{} loops meet the rules (bursts {}-{} us, gaps >= {} us, at most {} zero(s) in a row, "
                        "primitive length <= {} bits); {} pairs evaluated\n",
                        r.candidates, opt.rules.min_burst_us, opt.rules.max_burst_us, opt.rules.min_gap_us,
                        opt.rules.max_off_bits, length, r.pairs_evaluated);
     out += fmt::format("Pareto front for {} beacons (worst bound p0 phi0^2/6 vs bits to identify):\n", opt.beacons);
-    out += fmt::format("{:>12} {:>12} {:>5} {:>7}  {}\n", "max_deg2", "mean_deg2", "bits", "deg", "codes (one witness)");
+    out += fmt::format("{:>14} {:>14} {:>5} {:>9}  {}\n", "max_bound_deg2", "mean_bound_deg2", "bits", "bits_deg",
+                       "codes (one witness)");
     for (const FamilyDesign& f : r.front) out += FamilyLine(f, bit_deg) + "\n";
     if (r.front.empty()) out += "(no family of this size meets the rules at this length)\n";
     if (r.stopped) {
@@ -152,7 +155,7 @@ int RunDesign(const DesignOptions& opt) {
       out += fmt::format("the paper's family of {} codes does not fit these rules or {} bits.\n", opt.beacons, length);
     }
     if (std::isfinite(smallest))
-      out += fmt::format("the scene's smallest window (far table corner) holds {} bits.\n", Num(smallest, 4));
+      out += fmt::format("the scene's smallest window (far table corner) holds {} bits.\n", TableNum(smallest, 1));
   }
   WriteStdout(out);
   if (r.stopped) return ReportInterrupted(progress.DoneText() + "; the front above covers the bound levels searched");
@@ -198,11 +201,11 @@ int RunCheck(const CheckOptions& opt) {
         if (ch == '\n') ch = ';';
       lines_json += fmt::format("{}{{\"code\":\"{}\",\"bits\":\"{}\",\"valid\":{},\"p0\":{},\"bound_deg2\":{},\"problems\":\"{}\"}}",
                                 lines_json.empty() ? "" : ",", c.name, BitString(c), valid ? "true" : "false",
-                                Num(t.p0, 9), t.valid ? Num(RadToDeg(RadToDeg(t.var_b_max_rad2)), 9) : "null",
+                                FormatJson(t.p0), t.valid ? FormatJson(RadToDeg(RadToDeg(t.var_b_max_rad2))) : "null",
                                 valid ? "" : problems);
     } else {
-      out += fmt::format("{:<18} p0 {:<8} bound {:<10} {}\n", c.name, Num(t.p0, 4),
-                         t.valid ? Num(RadToDeg(RadToDeg(t.var_b_max_rad2)), 4) + " deg2" : "n/a",
+      out += fmt::format("{:<18} p0 {:<6} bound {:<13} {}\n", c.name, TableNum(t.p0, kRatioDecimals),
+                         t.valid ? TableNum(RadToDeg(RadToDeg(t.var_b_max_rad2)), kDeg2Decimals) + " deg2" : "n/a",
                          valid ? "ok" : "FAILS: " + why);
     }
   }

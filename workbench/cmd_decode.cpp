@@ -7,6 +7,7 @@
 
 #include "engine/onboard/capture.h"
 #include "engine/onboard/decoder.h"
+#include "engine/number_format.h"
 #include "engine/onboard/units.h"
 #include "engine/onboard_defs.h"
 #include "workbench/cli_common.h"
@@ -47,23 +48,24 @@ void FormatDetection(const SceneDef& scene, const Detection& d, Format format, s
   const bool ok = d.status == DetectionStatus::kAccepted;
   const std::string beacon = ok ? scene.beacons[static_cast<size_t>(d.id)].name : "";
   const char* status = ok ? "ok" : "rejected";
-  auto deg = [](double rad, int digits) { return Num(RadToDeg(rad), digits); };
+  // degrees: full precision in JSON and CSV, kDegDecimals in the table.
+  auto deg = [&](double rad) { return format == Format::kTable ? TableNum(RadToDeg(rad), kDegDecimals) : FormatJson(RadToDeg(rad)); };
   if (format == Format::kJson) {
     fmt::format_to(std::back_inserter(*out),
                    "{{\"turn\":{},\"beacon\":{},\"status\":\"{}\",\"decoder\":\"{}\",\"tick_r\":{},\"tick_f\":{},"
                    "\"phi_r_deg\":{},\"phi_f_deg\":{},\"phi_b_deg\":{},\"phi_w_deg\":{},\"bad_durations\":{},"
                    "\"code_hits\":[{}],\"reason\":\"{}\"}}\n",
                    turn, ok ? "\"" + beacon + "\"" : "null", status, ToString(d.status), d.tick_r, d.tick_f,
-                   deg(d.phi_r_rad, 9), deg(d.phi_f_rad, 9), deg(d.phi_b_rad, 9), deg(d.phi_w_rad, 9),
+                   deg(d.phi_r_rad), deg(d.phi_f_rad), deg(d.phi_b_rad), deg(d.phi_w_rad),
                    d.bad_durations, fmt::join(d.code_hits, ","), d.reason);
   } else if (format == Format::kCsv) {
     fmt::format_to(std::back_inserter(*out), "{},{},{},{},{},{},{},{},{},{},{},{}\n", turn, beacon, status,
-                   ToString(d.status), d.tick_r, d.tick_f, deg(d.phi_r_rad, 9), deg(d.phi_f_rad, 9),
-                   deg(d.phi_b_rad, 9), deg(d.phi_w_rad, 9), d.bad_durations, d.reason);
+                   ToString(d.status), d.tick_r, d.tick_f, deg(d.phi_r_rad), deg(d.phi_f_rad),
+                   deg(d.phi_b_rad), deg(d.phi_w_rad), d.bad_durations, d.reason);
   } else {
-    fmt::format_to(std::back_inserter(*out), "{:>6} {:<8} {:<13} {:>10} {:>10} {:>9} {:>9} {:>9} {:>7}  {}\n", turn,
-                   ok ? beacon : "-", ToString(d.status), d.tick_r, d.tick_f, deg(d.phi_r_rad, 4),
-                   deg(d.phi_f_rad, 4), deg(d.phi_b_rad, 4), deg(d.phi_w_rad, 3), d.reason);
+    fmt::format_to(std::back_inserter(*out), "{:>6} {:<8} {:<13} {:>10} {:>10} {:>9} {:>9} {:>9} {:>9}  {}\n", turn,
+                   ok ? beacon : "-", ToString(d.status), d.tick_r, d.tick_f, deg(d.phi_r_rad),
+                   deg(d.phi_f_rad), deg(d.phi_b_rad), deg(d.phi_w_rad), d.reason);
   }
 }
 
@@ -79,8 +81,8 @@ int RunDecode(const DecodeOptions& opt) {
 
   std::string out;
   if (opt.format == Format::kTable)
-    fmt::format_to(std::back_inserter(out), "{:>6} {:<8} {:<13} {:>10} {:>10} {:>9} {:>9} {:>9} {:>7}  {}\n", "turn",
-                   "beacon", "decoder", "tick_r", "tick_f", "phi_r_deg", "phi_f_deg", "phi_b_deg", "phi_w", "note");
+    fmt::format_to(std::back_inserter(out), "{:>6} {:<8} {:<13} {:>10} {:>10} {:>9} {:>9} {:>9} {:>9}  {}\n", "turn",
+                   "beacon", "decoder", "tick_r", "tick_f", "phi_r_deg", "phi_f_deg", "phi_b_deg", "phi_w_deg", "note");
   if (opt.format == Format::kCsv)
     out += "turn,beacon,status,decoder,tick_r,tick_f,phi_r_deg,phi_f_deg,phi_b_deg,phi_w_deg,bad_durations,reason\n";
   std::vector<Detection> detections;

@@ -8,6 +8,7 @@
 #include <deque>
 #include <optional>
 
+#include "engine/number_format.h"
 #include "engine/pose.h"
 #include "engine/simulate.h"
 #include "engine/onboard/units.h"
@@ -33,7 +34,7 @@ class LocatePrinter {
   void Header() {
     if (format_ == Format::kTable)
       Append(fmt::format("{:>6} {:<8} {:<16} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>8} {:>8} {:>7} {:>4}\n", "turn",
-                         "robot", "status", "x_m", "y_m", "head_deg", "true_x", "true_y", "true_hd", "err_mm", "a_mm",
+                         "robot", "status", "x_m", "y_m", "head_deg", "true_x_m", "true_y_m", "true_deg", "err_mm", "a_mm",
                          "b_mm", "ang_deg", "used"));
     if (format_ == Format::kCsv)
       Append("turn,robot,status,x_m,y_m,heading_deg,true_x_m,true_y_m,true_heading_deg,error_mm,cov_xx_m2,cov_xy_m2,"
@@ -53,8 +54,8 @@ class LocatePrinter {
                          ToString(e.status), e.message));
       Append(fmt::format("\"estimate\":{{\"x_m\":{},\"y_m\":{},\"heading_deg\":{}}},", Cell(has, e.pose.pos_m.x()),
                          Cell(has, e.pose.pos_m.y()), Cell(has, RadToDeg(e.pose.heading_rad))));
-      Append(fmt::format("\"truth\":{{\"x_m\":{},\"y_m\":{},\"heading_deg\":{}}},\"error_mm\":{},", Num(t.pos_m.x(), 12),
-                         Num(t.pos_m.y(), 12), Num(RadToDeg(WrapTwoPi(t.heading_rad)), 12), Cell(has, err_mm)));
+      Append(fmt::format("\"truth\":{{\"x_m\":{},\"y_m\":{},\"heading_deg\":{}}},\"error_mm\":{},", Cell(true, t.pos_m.x()),
+                         Cell(true, t.pos_m.y()), Cell(true, RadToDeg(WrapTwoPi(t.heading_rad))), Cell(has, err_mm)));
       Append(fmt::format("\"covariance\":[[{},{},{}],[{},{},{}],[{},{},{}]],", Cell(has, c(0, 0)), Cell(has, c(0, 1)),
                          Cell(has, c(0, 2)), Cell(has, c(1, 0)), Cell(has, c(1, 1)), Cell(has, c(1, 2)), Cell(has, c(2, 0)),
                          Cell(has, c(2, 1)), Cell(has, c(2, 2))));
@@ -66,19 +67,20 @@ class LocatePrinter {
     } else if (format_ == Format::kCsv) {
       Append(fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", rec.turn, robot.name,
                          ToString(e.status), Cell(has, e.pose.pos_m.x()), Cell(has, e.pose.pos_m.y()),
-                         Cell(has, RadToDeg(e.pose.heading_rad)), Num(t.pos_m.x(), 12), Num(t.pos_m.y(), 12),
-                         Num(RadToDeg(WrapTwoPi(t.heading_rad)), 12), Cell(has, err_mm), Cell(has, c(0, 0)),
+                         Cell(has, RadToDeg(e.pose.heading_rad)), Cell(true, t.pos_m.x()), Cell(true, t.pos_m.y()),
+                         Cell(true, RadToDeg(WrapTwoPi(t.heading_rad))), Cell(has, err_mm), Cell(has, c(0, 0)),
                          Cell(has, c(0, 1)), Cell(has, c(1, 1)), Cell(has, c(0, 2)), Cell(has, c(1, 2)), Cell(has, c(2, 2)),
                          Cell(has, 1e3 * el.semi_major_m), Cell(has, 1e3 * el.semi_minor_m),
                          Cell(has, RadToDeg(el.angle_rad)), Cell(has, el.k_sigma), Cell(has, RadToDeg(e.heading_sigma_rad)),
                          bearings, e.used));
     } else {
       Append(fmt::format("{:>6} {:<8} {:<16} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>8} {:>8} {:>7} {:>4}\n", rec.turn,
-                         robot.name, ToString(e.status), Cell(has, e.pose.pos_m.x(), 6), Cell(has, e.pose.pos_m.y(), 6),
-                         Cell(has, RadToDeg(e.pose.heading_rad), 6), Num(t.pos_m.x(), 6), Num(t.pos_m.y(), 6),
-                         Num(RadToDeg(WrapTwoPi(t.heading_rad)), 6), Cell(has, err_mm, 4),
-                         Cell(has, 1e3 * el.semi_major_m, 4), Cell(has, 1e3 * el.semi_minor_m, 4),
-                         Cell(has, RadToDeg(el.angle_rad), 4), e.used));
+                         robot.name, ToString(e.status), Cell(has, e.pose.pos_m.x(), kMDecimals),
+                         Cell(has, e.pose.pos_m.y(), kMDecimals), Heading(has, e.pose.heading_rad),
+                         Cell(true, t.pos_m.x(), kMDecimals), Cell(true, t.pos_m.y(), kMDecimals), Heading(true, t.heading_rad),
+                         Cell(has, err_mm, kMmDecimals), Cell(has, 1e3 * el.semi_major_m, kMmDecimals),
+                         Cell(has, 1e3 * el.semi_minor_m, kMmDecimals), Cell(has, RadToDeg(el.angle_rad), kDegDecimals),
+                         e.used));
     }
     if (buf_.size() > (1 << 16)) Flush();
   }
@@ -90,10 +92,13 @@ class LocatePrinter {
 
  private:
   void Append(const std::string& s) { buf_ += s; }
-  std::string Cell(bool valid, double v, int digits = 12) const {
-    if (!valid || !std::isfinite(v)) return format_ == Format::kJson ? "null" : (format_ == Format::kCsv ? "" : "-");
-    return Num(v, digits);
+  // a number in the output's format: full precision in JSON and CSV, `decimals` in a table.
+  std::string Cell(bool valid, double v, int decimals = 0) const {
+    if (format_ == Format::kJson) return valid ? FormatJson(v) : "null";
+    if (format_ == Format::kCsv) return valid ? CsvNum(v) : "";
+    return valid ? TableNum(v, decimals) : "-";
   }
+  std::string Heading(bool valid, double heading_rad) const { return valid ? TableHeadingDeg(heading_rad) : "-"; }
 
   const SceneDef& scene_;
   Format format_;

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "engine/grid.h"
+#include "engine/number_format.h"
 #include "engine/precision_map.h"
 #include "engine/onboard/units.h"
 #include "workbench/cli_common.h"
@@ -24,27 +25,25 @@ struct MapOptions {
   Format format = Format::kTable;
 };
 
-std::string Value(double v, bool json) {
-  if (!std::isfinite(v)) return json ? "null" : "";
-  return Num(v, 6);
-}
+// JSON: full precision, null when the value does not exist.
+std::string Value(double v) { return FormatJson(v); }
 
 std::string SummaryJson(const PrecisionSummary& s) {
   return fmt::format(
       "{{\"cells\":{},\"valid_cells\":{},\"too_few_cells\":{},\"singular_cells\":{},\"collision_cells\":{},"
       "\"mean_mm\":{},\"p95_mm\":{},\"max_mm\":{},\"threshold_mm\":{},\"share_under_threshold\":{},"
       "\"heading_mean_deg\":{},\"heading_p95_deg\":{},\"heading_max_deg\":{}}}",
-      s.cells, s.valid_cells, s.too_few_cells, s.singular_cells, s.collision_cells, Value(s.mean_mm, true),
-      Value(s.p95_mm, true), Value(s.max_mm, true), Num(s.threshold_mm, 6), Num(s.share_under_threshold, 6),
-      Value(s.heading_mean_deg, true), Value(s.heading_p95_deg, true), Value(s.heading_max_deg, true));
+      s.cells, s.valid_cells, s.too_few_cells, s.singular_cells, s.collision_cells, Value(s.mean_mm),
+      Value(s.p95_mm), Value(s.max_mm), Value(s.threshold_mm), Value(s.share_under_threshold),
+      Value(s.heading_mean_deg), Value(s.heading_p95_deg), Value(s.heading_max_deg));
 }
 
 std::string GridJson(const PrecisionMap& m) {
   std::string out = fmt::format("{{\"origin_m\":[{},{}],\"cell_mm\":{},\"nx\":{},\"ny\":{},\"values_mm\":[",
-                                Num(m.origin_m.x()), Num(m.origin_m.y()), Num(1e3 * m.cell_m), m.nx, m.ny);
-  for (size_t k = 0; k < m.values_mm.size(); ++k) out += (k ? "," : "") + Value(m.values_mm[k], true);
+                                Value(m.origin_m.x()), Value(m.origin_m.y()), Value(1e3 * m.cell_m), m.nx, m.ny);
+  for (size_t k = 0; k < m.values_mm.size(); ++k) out += (k ? "," : "") + Value(m.values_mm[k]);
   out += "],\"heading_deg\":[";
-  for (size_t k = 0; k < m.heading_deg.size(); ++k) out += (k ? "," : "") + Value(m.heading_deg[k], true);
+  for (size_t k = 0; k < m.heading_deg.size(); ++k) out += (k ? "," : "") + Value(m.heading_deg[k]);
   out += "],\"flags\":[";
   for (size_t k = 0; k < m.flags.size(); ++k) out += (k ? "," : "") + std::to_string(m.flags[k]);
   return out + "]}";
@@ -56,8 +55,8 @@ std::string GridCsv(const PrecisionMap& m) {
     for (int i = 0; i < m.nx; ++i) {
       const size_t k = static_cast<size_t>(j) * m.nx + i;
       const Eigen::Vector2d c = m.CellCentre(i, j);
-      fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{},{}\n", i, j, Num(c.x(), 9), Num(c.y(), 9),
-                     Value(m.values_mm[k], false), Value(m.heading_deg[k], false), m.flags[k]);
+      fmt::format_to(std::back_inserter(out), "{},{},{},{},{},{},{}\n", i, j, CsvNum(c.x()), CsvNum(c.y()),
+                     CsvNum(m.values_mm[k]), CsvNum(m.heading_deg[k]), m.flags[k]);
     }
   }
   return out;
@@ -83,20 +82,21 @@ int RunMap(const MapOptions& opt) {
     out = "{\"scene\":\"" + scene.name + "\",\"scalar\":\"1-sigma semi-major axis of the position error ellipse (mm)\",";
     out += "\"summary\":" + SummaryJson(s);
     if (opt.out_path.empty()) out += ",\"grid\":" + GridJson(map);
-    out += ",\"mean_mm\":" + Value(s.mean_mm, true) + ",\"p95_mm\":" + Value(s.p95_mm, true) +
-           ",\"max_mm\":" + Value(s.max_mm, true) + "}\n";
+    out += ",\"mean_mm\":" + Value(s.mean_mm) + ",\"p95_mm\":" + Value(s.p95_mm) +
+           ",\"max_mm\":" + Value(s.max_mm) + "}\n";
   } else if (opt.format == Format::kCsv) {
     out = GridCsv(map);
   } else {
     out = fmt::format(
         "scene                 {}\nscalar                1-sigma semi-major axis of the position error ellipse (mm)\n"
         "grid                  {} x {} cells of {} mm\nmean_mm               {}\np95_mm                {}\n"
-        "max_mm                {}\nunder {} mm          {:.1f} % of the table\nheading mean/p95/max  {} / {} / {} deg\n"
+        "max_mm                {}\nunder {} mm          {} % of the table\nheading mean/p95/max  {} / {} / {} deg\n"
         "flagged               {} too few beacons, {} singular, {} with a code collision (of {})\n",
-        scene.name, map.nx, map.ny, Num(1e3 * map.cell_m), Value(s.mean_mm, false), Value(s.p95_mm, false),
-        Value(s.max_mm, false), Num(s.threshold_mm), 100.0 * s.share_under_threshold, Value(s.heading_mean_deg, false),
-        Value(s.heading_p95_deg, false), Value(s.heading_max_deg, false), s.too_few_cells, s.singular_cells,
-        s.collision_cells, s.cells);
+        scene.name, map.nx, map.ny, FormatSignificant(1e3 * map.cell_m), TableNum(s.mean_mm, kMmDecimals),
+        TableNum(s.p95_mm, kMmDecimals), TableNum(s.max_mm, kMmDecimals), FormatSignificant(s.threshold_mm),
+        TableNum(100.0 * s.share_under_threshold, kPercentDecimals), TableNum(s.heading_mean_deg, kDegDecimals),
+        TableNum(s.heading_p95_deg, kDegDecimals), TableNum(s.heading_max_deg, kDegDecimals), s.too_few_cells,
+        s.singular_cells, s.collision_cells, s.cells);
   }
   WriteStdout(out);
   if (!opt.out_path.empty()) std::fprintf(stderr, "beams map: wrote %s\n", opt.out_path.c_str());

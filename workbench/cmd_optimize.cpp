@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/number_format.h"
 #include "engine/placement.h"
 #include "engine/onboard/units.h"
 #include "workbench/cli_common.h"
@@ -25,7 +26,8 @@ struct OptimizeOptions {
   Format format = Format::kTable;
 };
 
-std::string N(double v) { return std::isfinite(v) ? Num(v, 6) : "null"; }
+// JSON: full precision, null when the value does not exist.
+std::string N(double v) { return FormatJson(v); }
 
 std::string ScoreJson(const PlacementScore& s, const std::vector<Eigen::Vector2d>* at) {
   std::string out = fmt::format(
@@ -38,16 +40,18 @@ std::string ScoreJson(const PlacementScore& s, const std::vector<Eigen::Vector2d
   if (at) {
     out += ",\"beacons\":[";
     for (size_t k = 0; k < at->size(); ++k)
-      out += fmt::format("{}{{\"x_m\":{},\"y_m\":{}}}", k ? "," : "", Num((*at)[k].x(), 9), Num((*at)[k].y(), 9));
+      out += fmt::format("{}{{\"x_m\":{},\"y_m\":{}}}", k ? "," : "", N((*at)[k].x()), N((*at)[k].y()));
     out += "]";
   }
   return out + "}";
 }
 
 std::string ScoreRow(const char* name, const PlacementScore& s) {
-  return fmt::format("{:<10} {:>12} {:>9} {:>9} {:>9} {:>8.1f} {:>9} {:>8}  {}\n", name, N(s.objective_mm),
-                     N(s.summary.mean_mm), N(s.summary.p95_mm), N(s.summary.max_mm), 100.0 * s.summary.share_under_threshold,
-                     s.circle_crosses_table ? "yes" : "no", N(RadToDeg(s.min_separation_margin_rad)),
+  auto mm = [](double v) { return TableNum(v, kMmDecimals); };
+  return fmt::format("{:<10} {:>12} {:>9} {:>9} {:>9} {:>8} {:>9} {:>10}  {}\n", name, mm(s.objective_mm),
+                     mm(s.summary.mean_mm), mm(s.summary.p95_mm), mm(s.summary.max_mm),
+                     TableNum(100.0 * s.summary.share_under_threshold, kPercentDecimals),
+                     s.circle_crosses_table ? "yes" : "no", TableNum(RadToDeg(s.min_separation_margin_rad), kDegDecimals),
                      s.feasible ? "feasible" : s.violation);
 }
 
@@ -83,8 +87,8 @@ int RunOptimize(const OptimizeOptions& opt) {
     best.placement.beacons = static_cast<int>(r.best_m.size());
     best.placement.collision_margin_rad = po.collision_margin_rad;
     best.description = fmt::format("{} beacons placed by beams optimize ({} objective {} mm; {} had {} mm)",
-                                   r.best_m.size(), ToString(po.objective), Num(r.best.objective_mm, 4), scene.name,
-                                   Num(r.original.objective_mm, 4));
+                                   r.best_m.size(), ToString(po.objective), TableNum(r.best.objective_mm, kMmDecimals), scene.name,
+                                   TableNum(r.original.objective_mm, kMmDecimals));
     WriteFileAtomically(opt.out_path, SceneToJson(best));
   }
   std::vector<Eigen::Vector2d> original;
@@ -96,19 +100,20 @@ int RunOptimize(const OptimizeOptions& opt) {
         "\"best\":{},\"improvement_percent\":{},\"evaluations\":{},\"seconds\":{}}}\n",
         scene.name, ToString(po.objective), r.best_m.size(), ToString(scene.placement.region),
         ScoreJson(r.original, &original), ScoreJson(r.start, &r.start_m), ScoreJson(r.best, &r.best_m), N(improvement),
-        r.evaluations, Num(r.seconds, 4));
+        r.evaluations, N(r.seconds));
   } else {
     out = fmt::format("objective {} of the 1-sigma semi-major axis (mm), {} beacons, region {}, {} maps in {} s\n",
                       ToString(po.objective), r.best_m.size(), ToString(scene.placement.region), r.evaluations,
-                      Num(r.seconds, 3));
-    out += fmt::format("{:<10} {:>12} {:>9} {:>9} {:>9} {:>8} {:>9} {:>8}  {}\n", "placement", "objective_mm", "mean_mm",
-                       "p95_mm", "max_mm", "under_%", "circle", "margin°", "constraints");
+                      TableNum(r.seconds, kSDecimals - 1));
+    out += fmt::format("{:<10} {:>12} {:>9} {:>9} {:>9} {:>8} {:>9} {:>10}  {}\n", "placement", "objective_mm", "mean_mm",
+                       "p95_mm", "max_mm", "under_%", "circle", "margin_deg", "constraints");
     out += ScoreRow("scene", r.original);
     if (r.start_m.size() != original.size()) out += ScoreRow("start", r.start);
     out += ScoreRow("optimum", r.best);
-    out += fmt::format("improvement over the scene's placement: {} %\n", Num(improvement, 3));
+    out += fmt::format("improvement over the scene's placement: {} %\n", TableNum(improvement, kPercentDecimals));
     for (size_t k = 0; k < r.best_m.size(); ++k)
-      out += fmt::format("  B{}  x_m {:>9}  y_m {:>9}\n", k + 1, Num(r.best_m[k].x(), 6), Num(r.best_m[k].y(), 6));
+      out += fmt::format("  B{}  x_m {:>9}  y_m {:>9}\n", k + 1, TableNum(r.best_m[k].x(), kMDecimals),
+                         TableNum(r.best_m[k].y(), kMDecimals));
   }
   WriteStdout(out);
   if (r.stopped)

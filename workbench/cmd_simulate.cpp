@@ -8,6 +8,7 @@
 
 #include "engine/onboard/capture.h"
 #include "engine/onboard_defs.h"
+#include "engine/number_format.h"
 #include "engine/simulate.h"
 #include "engine/onboard/units.h"
 #include "workbench/cli_common.h"
@@ -47,9 +48,9 @@ class Printer {
 
   void Header() {
     if (format_ == Format::kTable)
-      fmt::format_to(std::back_inserter(buf_), "{:>6} {:<8} {:<8} {:<8} {:>9} {:>9} {:>9} {:>9} {:>7} {:>9}  {}\n",
+      fmt::format_to(std::back_inserter(buf_), "{:>6} {:<8} {:<8} {:<8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}  {}\n",
                      "turn", "robot", "beacon", "status", "true_deg", "phi_r_deg", "phi_f_deg", "phi_b_deg",
-                     "phi_w", "error_deg", "note");
+                     "phi_w_deg", "error_deg", "note");
     if (format_ == Format::kCsv)
       buf_ += "turn,robot,beacon,status,true_deg,phi_r_deg,phi_f_deg,phi_b_deg,phi_w_deg,error_deg,window_deg,"
               "distance_m,bad_durations,reason\n";
@@ -87,11 +88,12 @@ class Printer {
                        Cell(o.in_range, RadToDeg(o.truth.window_rad)), Cell(o.in_range, o.truth.distance_m),
                        seen ? d.bad_durations : 0, Reason(o));
       } else {
-        fmt::format_to(std::back_inserter(buf_), "{:>6} {:<8} {:<8} {:<8} {:>9} {:>9} {:>9} {:>9} {:>7} {:>9}  {}\n",
-                       rec.turn, robot, beacon, status, Cell(o.in_range, true_deg, 4),
-                       Cell(seen, RadToDeg(d.phi_r_rad), 4), Cell(seen, RadToDeg(d.phi_f_rad), 4),
-                       Cell(seen, RadToDeg(d.phi_b_rad), 4), Cell(seen, RadToDeg(d.phi_w_rad), 3),
-                       Cell(seen, RadToDeg(o.error_rad), 4), Reason(o));
+        constexpr int k = kDegDecimals;
+        fmt::format_to(std::back_inserter(buf_), "{:>6} {:<8} {:<8} {:<8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}  {}\n",
+                       rec.turn, robot, beacon, status, Cell(o.in_range, true_deg, k),
+                       Cell(seen, RadToDeg(d.phi_r_rad), k), Cell(seen, RadToDeg(d.phi_f_rad), k),
+                       Cell(seen, RadToDeg(d.phi_b_rad), k), Cell(seen, RadToDeg(d.phi_w_rad), k),
+                       Cell(seen, RadToDeg(o.error_rad), k), Reason(o));
       }
     }
     if (buf_.size() > (1 << 16)) Flush();
@@ -113,14 +115,15 @@ class Printer {
           fmt::format_to(std::back_inserter(buf_),
                          "{{\"robot\":\"{}\",\"beacon\":\"{}\",\"detections\":{},\"rejections\":{},\"misses\":{},"
                          "\"wrong\":{},\"mean_error_deg\":{},\"std_error_deg\":{}}}\n",
-                         robot, beacon, s.ok, s.rejected, s.missed, s.wrong, Cell(s.ok > 0, mean, 9),
-                         Cell(s.ok > 1, sd, 9));
+                         robot, beacon, s.ok, s.rejected, s.missed, s.wrong, Cell(s.ok > 0, mean),
+                         Cell(s.ok > 1, sd));
         else if (format_ == Format::kCsv)
           fmt::format_to(std::back_inserter(buf_), "{},{},{},{},{},{},{},{}\n", robot, beacon, s.ok, s.rejected,
-                         s.missed, s.wrong, Cell(s.ok > 0, mean, 9), Cell(s.ok > 1, sd, 9));
+                         s.missed, s.wrong, Cell(s.ok > 0, mean), Cell(s.ok > 1, sd));
         else
           fmt::format_to(std::back_inserter(buf_), "{:<8} {:<8} {:>10} {:>10} {:>10} {:>6} {:>14} {:>14}\n", robot,
-                         beacon, s.ok, s.rejected, s.missed, s.wrong, Cell(s.ok > 0, mean, 5), Cell(s.ok > 1, sd, 5));
+                         beacon, s.ok, s.rejected, s.missed, s.wrong, Cell(s.ok > 0, mean, kDegDecimals),
+                         Cell(s.ok > 1, sd, kDegDecimals));
       }
     }
   }
@@ -131,9 +134,11 @@ class Printer {
   }
 
  private:
-  std::string Cell(bool valid, double v, int digits = 9) const {
-    if (!valid) return format_ == Format::kJson ? "null" : (format_ == Format::kCsv ? "" : "-");
-    return Num(v, digits);
+  // a number in the output's format: full precision in JSON and CSV, `decimals` in a table.
+  std::string Cell(bool valid, double v, int decimals = 0) const {
+    if (format_ == Format::kJson) return valid ? FormatJson(v) : "null";
+    if (format_ == Format::kCsv) return valid ? CsvNum(v) : "";
+    return valid ? TableNum(v, decimals) : "-";
   }
   void Field(const char* name, bool valid, double v) {
     fmt::format_to(std::back_inserter(buf_), ",\"{}\":{}", name, Cell(valid, v));

@@ -11,6 +11,7 @@
 #include <optional>
 #include <thread>
 
+#include "engine/number_format.h"
 #include "engine/statistics.h"
 #include "engine/study.h"
 #include "engine/onboard/units.h"
@@ -119,7 +120,8 @@ std::vector<double> PaperWindowsOrThrow(const SensorDef& sensor, int count) {
 }
 
 // a number for JSON and tables; -0 prints as 0.
-std::string JsonNum(std::optional<double> v, int digits = 6) { return v ? Num(*v + 0.0, digits) : "null"; }
+// a number for JSON (full precision; -0 prints as 0), null when there is none.
+std::string JsonNum(std::optional<double> v) { return v ? FormatJson(*v) : "null"; }
 
 // relative difference (beams - paper) / |paper|; none when the paper's value is 0.
 std::optional<double> RelDiff(double beams, double paper) {
@@ -153,10 +155,13 @@ void PrintTable2(const std::vector<Table2Row>& rows, Format format, const Table2
   if (format == Format::kTable) {
     out += fmt::format("Table II: {} windows x {} turns per code, seed {} (paper: theory / simulation / experiment)\n",
                        opt.windows, opt.common.turns, opt.common.seed);
-    out += fmt::format("{:<20} {:<5} {:>10} {:>10} {:>10} | {:>10} {:>10} {:>10} | {:>8} {:>8} {:>8}\n", "quantity", "code",
-                       "p.theory", "p.sim", "p.exp", "theory", "sim", "exp-like", "d.theo", "d.sim", "d.exp");
   }
-  auto pct = [](std::optional<double> d) { return d ? fmt::format("{:+.1f}%", 100.0 * *d) : std::string("-"); };
+  // a signed percentage with one decimal ("+0.0%", never "-0.0%").
+  auto pct = [](std::optional<double> d) {
+    if (!d) return std::string("-");
+    const std::string t = TableNum(100.0 * *d, kPercentDecimals);
+    return (t[0] == '-' ? t : "+" + t) + "%";
+  };
   for (int quantity = 0; quantity < 2; ++quantity) {
     for (const Table2Row& r : rows) {
       const PaperRow* p = FindPaperRow(r.code.name);
@@ -166,11 +171,16 @@ void PrintTable2(const std::vector<Table2Row>& rows, Format format, const Table2
       const double exp = quantity == 0 ? deg(r.experiment_like.bias_w_rad) : deg2(r.experiment_like.var_b_max_rad2);
       if (format != Format::kTable) continue;
       auto paper = [&](const PaperCell& c) { return quantity == 0 ? c.bias_w_deg : c.var_b_max_deg2; };
-      const std::string name = quantity == 0 ? "Phi_w bias (deg)" : "Phi_b max var (deg2)";
-      out += fmt::format("{:<20} {:<5} {:>10} {:>10} {:>10} | {:>10} {:>10} {:>10} | {:>8} {:>8} {:>8}\n", name,
-                         r.code.name, p ? JsonNum(paper(p->theory), 3) : "-", p ? JsonNum(paper(p->simulation), 3) : "-",
-                         p ? JsonNum(paper(p->experiment), 3) : "-", valid ? JsonNum(th, 3) : "n/a", JsonNum(sim, 3),
-                         JsonNum(exp, 3),
+      // one table per quantity, each column in its unit: deg (bias) or deg^2 (variance).
+      const int decimals = quantity == 0 ? kDegDecimals : kDeg2Decimals;
+      if (&r == &rows.front())
+        out += fmt::format("\n{}\n{:<6} {:>12} {:>12} {:>12} | {:>12} {:>12} {:>12} | {:>8} {:>8} {:>8}\n",
+                           quantity == 0 ? "bias of Phi_w (deg)" : "max variance of Phi_b (deg^2)", "code", "paper_theory",
+                           "paper_sim", "paper_exp", "theory", "sim", "exp_like", "d_theory", "d_sim", "d_exp");
+      auto cell = [&](double v) { return TableNum(v, decimals); };
+      out += fmt::format("{:<6} {:>12} {:>12} {:>12} | {:>12} {:>12} {:>12} | {:>8} {:>8} {:>8}\n",
+                         r.code.name, p ? cell(paper(p->theory)) : "-", p ? cell(paper(p->simulation)) : "-",
+                         p ? cell(paper(p->experiment)) : "-", valid ? cell(th) : "n/a", cell(sim), cell(exp),
                          p && valid ? pct(RelDiff(th, paper(p->theory))) : "-",
                          p ? pct(RelDiff(sim, paper(p->simulation))) : "-",
                          p ? pct(RelDiff(exp, paper(p->experiment))) : "-");
@@ -191,12 +201,12 @@ void PrintTable2(const std::vector<Table2Row>& rows, Format format, const Table2
     const double sim_w = deg(r.simulation.bias_w_rad), sim_v = deg2(r.simulation.var_b_max_rad2);
     const double exp_w = deg(r.experiment_like.bias_w_rad), exp_v = deg2(r.experiment_like.var_b_max_rad2);
     out += fmt::format("{{\"code\":\"{}\",\"bits\":\"{}\",\"p0\":{},\"phi0_deg\":{},", r.code.name, BitString(r.code),
-                       Num(r.theory.p0, 9), valid ? Num(deg(r.theory.phi0_rad), 9) : "null");
+                       FormatJson(r.theory.p0), valid ? FormatJson(deg(r.theory.phi0_rad)) : "null");
     out += fmt::format("\"theory\":{},\"simulation\":{},\"experiment_like\":{},", CellJson(th_w, th_v),
                        CellJson(sim_w, sim_v), CellJson(exp_w, exp_v));
     out += fmt::format("\"var_b_max_window_deg\":{{\"simulation\":{},\"experiment_like\":{}}},",
-                       Num(deg(r.simulation.var_b_max_window_rad), 6),
-                       Num(deg(r.experiment_like.var_b_max_window_rad), 6));
+                       FormatJson(deg(r.simulation.var_b_max_window_rad)),
+                       FormatJson(deg(r.experiment_like.var_b_max_window_rad)));
     if (p) {
       out += fmt::format("\"paper\":{{\"theory\":{},\"simulation\":{},\"experiment\":{}}},",
                          CellJson(p->theory.bias_w_deg, p->theory.var_b_max_deg2),
@@ -211,7 +221,7 @@ void PrintTable2(const std::vector<Table2Row>& rows, Format format, const Table2
       out += "\"paper\":null,\"relative_difference\":null,";
     }
     out += fmt::format("\"note\":\"{}\",\"turns\":{},\"windows\":{},\"seed\":{},\"omega_deg_per_s\":{}}}\n",
-                       valid ? "" : r.theory.note, opt.common.turns, opt.windows, opt.common.seed, Num(RadToDeg(omega), 9));
+                       valid ? "" : r.theory.note, opt.common.turns, opt.windows, opt.common.seed, FormatJson(RadToDeg(omega)));
   }
   WriteStdout(out);
 }
@@ -313,13 +323,13 @@ int RunCurves(const CurvesOptions& opt) {
   for (const WindowStudy& w : r.windows) {
     const WindowMoments m =
         PhaseAveragedMoments(code, sensor.bit_s, sensor.omega_rad_per_s(), w.window_rad, min_burst_s, 200);
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", Num(deg(w.window_rad), 9),
-                       Num(w.power_w * 1e3, 9), w.turns, w.accepted, w.rejected, Num(deg(w.window_rad + w.w.mean), 9),
-                       Num(deg(w.w.mean), 9), Num(deg2(w.w.variance()), 9), Num(deg(w.r.mean), 9),
-                       Num(deg2(w.r.variance()), 9), Num(deg(w.f.mean), 9), Num(deg2(w.f.variance()), 9),
-                       Num(deg(w.b.mean), 9), Num(deg2(w.b.variance()), 9), Num(deg2(m.var_b_rad2), 9),
-                       Num(deg(m.mean_w_rad), 9), th.valid ? Num(deg2(th.var_b_max_rad2), 9) : "",
-                       th.valid ? Num(deg2(th.var_b_uncorrelated_rad2), 9) : "");
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", CsvNum(deg(w.window_rad)),
+                       CsvNum(w.power_w * 1e3), w.turns, w.accepted, w.rejected, CsvNum(deg(w.window_rad + w.w.mean)),
+                       CsvNum(deg(w.w.mean)), CsvNum(deg2(w.w.variance())), CsvNum(deg(w.r.mean)),
+                       CsvNum(deg2(w.r.variance())), CsvNum(deg(w.f.mean)), CsvNum(deg2(w.f.variance())),
+                       CsvNum(deg(w.b.mean)), CsvNum(deg2(w.b.variance())), CsvNum(deg2(m.var_b_rad2)),
+                       CsvNum(deg(m.mean_w_rad)), th.valid ? CsvNum(deg2(th.var_b_max_rad2)) : "",
+                       th.valid ? CsvNum(deg2(th.var_b_uncorrelated_rad2)) : "");
     if (w.accepted < 2) continue;
     x.push_back(deg(w.window_rad));
     bias_w.push_back(deg(w.w.mean));
@@ -417,10 +427,11 @@ int RunAccuracy(const AccuracyOptions& opt) {
   std::string out;
   if (opt.common.format == Format::kTable) {
     out += fmt::format("accuracy over the working range {}-{} deg ({} windows x {} turns, experiment-like receiver)\n",
-                       Num(RadToDeg(windows.front()), 4), Num(RadToDeg(windows.back()), 4), opt.windows,
+                       TableNum(RadToDeg(windows.front()), kDegDecimals), TableNum(RadToDeg(windows.back()), kDegDecimals), opt.windows,
                        opt.common.turns);
-    out += fmt::format("{:<6} {:>12} {:>12} {:>12} {:>14} {:>12}   paper: range {} deg, error {} deg\n", "code",
-                       "bias_min", "bias_max", "bias_range", "var_b_max", "error", kPaperBiasRange_deg, kPaperError_deg);
+    out += fmt::format("{:<6} {:>12} {:>12} {:>14} {:>14} {:>12}   paper: range {} deg, error {} deg\n", "code",
+                       "bias_min_deg", "bias_max_deg", "bias_range_deg", "var_b_max_deg2", "error_deg", kPaperBiasRange_deg,
+                       kPaperError_deg);
   }
   for (const Code& c : codes) {
     const StudyResult result = RunOrThrow(sensor, c, windows, so, &progress);
@@ -435,12 +446,13 @@ int RunAccuracy(const AccuracyOptions& opt) {
           "{{\"code\":\"{}\",\"bias_b_min_deg\":{},\"bias_b_max_deg\":{},\"bias_b_range_deg\":{},\"var_b_max_deg2\":{},"
           "\"error_deg\":{},\"paper\":{{\"bias_b_range_deg\":{},\"error_deg\":{}}},\"window_min_deg\":{},"
           "\"window_max_deg\":{}}}\n",
-          c.name, Num(RadToDeg(s.bias_b_min_rad), 9), Num(RadToDeg(s.bias_b_max_rad), 9), Num(range, 9), Num(var, 9),
-          Num(error, 9), kPaperBiasRange_deg, kPaperError_deg, Num(RadToDeg(windows.front()), 9),
-          Num(RadToDeg(windows.back()), 9));
+          c.name, FormatJson(RadToDeg(s.bias_b_min_rad)), FormatJson(RadToDeg(s.bias_b_max_rad)), FormatJson(range),
+          FormatJson(var), FormatJson(error), kPaperBiasRange_deg, kPaperError_deg, FormatJson(RadToDeg(windows.front())),
+          FormatJson(RadToDeg(windows.back())));
     else
-      out += fmt::format("{:<6} {:>12} {:>12} {:>12} {:>14} {:>12}\n", c.name, Num(RadToDeg(s.bias_b_min_rad), 4),
-                         Num(RadToDeg(s.bias_b_max_rad), 4), Num(range, 4), Num(var, 4), Num(error, 4));
+      out += fmt::format("{:<6} {:>12} {:>12} {:>14} {:>14} {:>12}\n", c.name, TableNum(RadToDeg(s.bias_b_min_rad), kDegDecimals),
+                         TableNum(RadToDeg(s.bias_b_max_rad), kDegDecimals), TableNum(range, kDegDecimals),
+                         TableNum(var, kDeg2Decimals), TableNum(error, kDegDecimals));
   }
   WriteStdout(out);
   if (finished < codes.size())

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <optional>
 
+#include "engine/number_format.h"
 #include "engine/track.h"
 #include "engine/onboard/units.h"
 #include "workbench/cli_common.h"
@@ -30,7 +31,9 @@ struct TrackCliOptions {
 
 constexpr TrackMethod kMethods[kTrackMethods] = {TrackMethod::kRaw, TrackMethod::kCompensated, TrackMethod::kEkf};
 
-std::string JsonNum(bool valid, double v, int digits = 9) { return valid ? Num(v, digits) : "null"; }
+// JSON: full precision, null when the value does not exist.
+std::string JsonNum(bool valid, double v) { return valid ? FormatJson(v) : "null"; }
+std::string JsonNum(double v) { return FormatJson(v); }
 
 std::string TurnJson(const SceneDef& scene, const TrackTurn& t) {
   std::string s = fmt::format(
@@ -38,16 +41,16 @@ std::string TurnJson(const SceneDef& scene, const TrackTurn& t) {
       "\"yaw_rate_deg_s\":{},\"speed_mps\":{},\"beacons_seen\":{},\"occluded\":{},\"missed\":{},"
       "\"ghost_windows\":{},\"ghosts_accepted\":{},\"interference_windows\":{},\"interference_accepted\":{},"
       "\"bearings\":[",
-      scene.robots[static_cast<size_t>(t.robot)].name, t.turn, Num(t.time_s, 9), Num(t.truth.pos_m.x(), 9),
-      Num(t.truth.pos_m.y(), 9), Num(RadToDeg(t.truth.heading_rad), 9), Num(RadToDeg(t.yaw_rate_rad_per_s), 6),
-      Num(t.speed_mps, 6), t.beacons_seen, t.occluded, t.missed, t.ghost_windows, t.ghosts_accepted,
+      scene.robots[static_cast<size_t>(t.robot)].name, t.turn, JsonNum(t.time_s), JsonNum(t.truth.pos_m.x()),
+      JsonNum(t.truth.pos_m.y()), JsonNum(RadToDeg(t.truth.heading_rad)), JsonNum(RadToDeg(t.yaw_rate_rad_per_s)),
+      JsonNum(t.speed_mps), t.beacons_seen, t.occluded, t.missed, t.ghost_windows, t.ghosts_accepted,
       t.interference_windows, t.interference_accepted);
   for (size_t i = 0; i < t.bearings.size(); ++i) {
     const TrackBearing& b = t.bearings[i];
     s += fmt::format("{}{{\"beacon\":\"{}\",\"time_s\":{},\"bearing_deg\":{},\"kind\":\"{}\",\"matched\":{},"
                      "\"used\":{{\"raw\":{},\"compensated\":{},\"ekf\":{}}}}}",
-                     i ? "," : "", scene.beacons[static_cast<size_t>(b.beacon)].name, Num(b.time_s, 9),
-                     Num(RadToDeg(b.bearing_rad), 9), ToString(b.kind), b.matched, b.used[0], b.used[1], b.used[2]);
+                     i ? "," : "", scene.beacons[static_cast<size_t>(b.beacon)].name, JsonNum(b.time_s),
+                     JsonNum(RadToDeg(b.bearing_rad)), ToString(b.kind), b.matched, b.used[0], b.used[1], b.used[2]);
   }
   s += "],\"methods\":{";
   for (int m = 0; m < kTrackMethods; ++m) {
@@ -82,23 +85,26 @@ std::string SummaryJson(const std::string& robot, const TrackSummary& s) {
   return out + "}}";
 }
 
-std::string Cell(bool valid, double v, int digits) { return valid ? Num(v, digits) : "-"; }
+std::string Cell(bool valid, double v, int decimals) { return valid ? TableNum(v, decimals) : "-"; }
 
 void PrintTable(const SceneDef& scene, const TrackResult& r, bool summary_only) {
   std::string out;
   if (!summary_only) {
-    out += fmt::format("{:>5} {:<8} {:>8} {:>7} {:>7} {:>8} {:>8} {:>4} {:>6} {:>10} {:>10} {:>10} {:>8} {:>8} {:>8}\n",
-                       "turn", "robot", "time_s", "x_m", "y_m", "hdg_deg", "yaw_dps", "seen", "ghosts", "raw_mm",
+    out += fmt::format("{:>5} {:<8} {:>8} {:>7} {:>7} {:>8} {:>9} {:>4} {:>6} {:>10} {:>10} {:>10} {:>8} {:>8} {:>8}\n",
+                       "turn", "robot", "time_s", "x_m", "y_m", "hdg_deg", "yaw_deg_s", "seen", "ghosts", "raw_mm",
                        "comp_mm", "ekf_mm", "raw_deg", "comp_deg", "ekf_deg");
     for (const TrackTurn& t : r.turns) {
       const auto& m = t.methods;
-      out += fmt::format("{:>5} {:<8} {:>8} {:>7} {:>7} {:>8} {:>8} {:>4} {:>6} {:>10} {:>10} {:>10} {:>8} {:>8} {:>8}\n",
-                         t.turn, scene.robots[static_cast<size_t>(t.robot)].name, Num(t.time_s, 6),
-                         Num(t.truth.pos_m.x(), 4), Num(t.truth.pos_m.y(), 4), Num(RadToDeg(t.truth.heading_rad), 5),
-                         Num(RadToDeg(t.yaw_rate_rad_per_s), 4), t.beacons_seen, t.ghosts_accepted,
-                         Cell(m[0].ok, 1e3 * m[0].position_error_m, 4), Cell(m[1].ok, 1e3 * m[1].position_error_m, 4),
-                         Cell(m[2].ok, 1e3 * m[2].position_error_m, 4), Cell(m[0].ok, RadToDeg(m[0].heading_error_rad), 3),
-                         Cell(m[1].ok, RadToDeg(m[1].heading_error_rad), 3), Cell(m[2].ok, RadToDeg(m[2].heading_error_rad), 3));
+      out += fmt::format("{:>5} {:<8} {:>8} {:>7} {:>7} {:>8} {:>9} {:>4} {:>6} {:>10} {:>10} {:>10} {:>8} {:>8} {:>8}\n",
+                         t.turn, scene.robots[static_cast<size_t>(t.robot)].name, TableNum(t.time_s, kSDecimals),
+                         TableNum(t.truth.pos_m.x(), kMDecimals), TableNum(t.truth.pos_m.y(), kMDecimals),
+                         TableHeadingDeg(t.truth.heading_rad), TableNum(RadToDeg(t.yaw_rate_rad_per_s), kDegPerSDecimals),
+                         t.beacons_seen, t.ghosts_accepted, Cell(m[0].ok, 1e3 * m[0].position_error_m, kMmDecimals),
+                         Cell(m[1].ok, 1e3 * m[1].position_error_m, kMmDecimals),
+                         Cell(m[2].ok, 1e3 * m[2].position_error_m, kMmDecimals),
+                         Cell(m[0].ok, RadToDeg(m[0].heading_error_rad), kDegDecimals),
+                         Cell(m[1].ok, RadToDeg(m[1].heading_error_rad), kDegDecimals),
+                         Cell(m[2].ok, RadToDeg(m[2].heading_error_rad), kDegDecimals));
       if (out.size() > (1 << 16)) {
         WriteStdout(out);
         out.clear();
@@ -113,11 +119,13 @@ void PrintTable(const SceneDef& scene, const TrackResult& r, bool summary_only) 
     for (int m = 0; m < kTrackMethods; ++m) {
       const MethodSummary& ms = s.methods[static_cast<size_t>(m)];
       out += fmt::format("{:<8} {:<12} {:>9} {:>8} {:>10} {:>9} {:>9} {:>10} {:>10} {:>10} {:>7} {:>9}\n", name,
-                         ToString(kMethods[m]), ms.estimates, ms.failures, Cell(ms.estimates > 0, 1e3 * ms.rms_position_m, 4),
-                         Cell(ms.estimates > 0, RadToDeg(ms.rms_heading_rad), 3), ms.rotating_estimates,
-                         Cell(ms.rotating_estimates > 0, 1e3 * ms.rms_position_rotating_m, 4),
-                         Cell(ms.rotating_estimates > 0, RadToDeg(ms.rms_heading_rotating_rad), 3),
-                         Cell(ms.estimates > 0, 1e3 * ms.max_position_m, 4), ms.ghosts_used, ms.ghosts_used_four_visible);
+                         ToString(kMethods[m]), ms.estimates, ms.failures,
+                         Cell(ms.estimates > 0, 1e3 * ms.rms_position_m, kMmDecimals),
+                         Cell(ms.estimates > 0, RadToDeg(ms.rms_heading_rad), kDegDecimals), ms.rotating_estimates,
+                         Cell(ms.rotating_estimates > 0, 1e3 * ms.rms_position_rotating_m, kMmDecimals),
+                         Cell(ms.rotating_estimates > 0, RadToDeg(ms.rms_heading_rotating_rad), kDegDecimals),
+                         Cell(ms.estimates > 0, 1e3 * ms.max_position_m, kMmDecimals), ms.ghosts_used,
+                         ms.ghosts_used_four_visible);
     }
   };
   for (const TrackSummary& s : r.robots) rows(scene.robots[static_cast<size_t>(s.robot)].name, s);
@@ -157,7 +165,7 @@ int RunTrack(const TrackCliOptions& opt) {
   if (!r.ok) throw InputError(opt.scene_path + ": " + r.message);
   if (opt.format == Format::kJson) {
     std::string out = fmt::format("{{\"scene\":\"{}\",\"seed\":{},\"duration_s\":{},\"turns_per_robot\":{},\"turns\":[",
-                                  scene.name, scene.seed, Num(r.duration_s, 9), r.turns_per_robot);
+                                  scene.name, scene.seed, JsonNum(r.duration_s), r.turns_per_robot);
     for (size_t i = 0; i < r.turns.size(); ++i) out += (i ? ",\n" : "\n") + TurnJson(scene, r.turns[i]);
     out += "],\n\"robots\":[";
     for (size_t i = 0; i < r.robots.size(); ++i)

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "engine/number_format.h"
 #include "engine/pose.h"
 #include "engine/onboard/total.h"
 #include "engine/onboard/units.h"
@@ -52,7 +53,7 @@ int RunTriangulate(const TriangulateOptions& opt) {
   for (size_t i = 0; i < opt.beacons.size(); ++i) {
     if (!std::isfinite(opt.bearings_deg[i]))
       throw InputError("--bearing #" + std::to_string(i + 1) + ": expected a finite angle in degrees, found " +
-                       Num(opt.bearings_deg[i]));
+                       FormatSignificant(opt.bearings_deg[i]));
     BearingObservation o;
     o.beacon_m = ParseBeacon(opt.beacons[i], i);
     o.bearing_rad = DegToRad(opt.bearings_deg[i]);
@@ -93,16 +94,17 @@ int RunTriangulate(const TriangulateOptions& opt) {
       heading_deg = RadToDeg(e.pose.heading_rad);
     }
   }
-  auto cell = [&](double v) { return std::isfinite(v) ? Num(v, 12) : std::string(opt.format == Format::kJson ? "null" : "-"); };
   std::string out;
   if (opt.format == Format::kJson) {
     out = fmt::format("{{\"x\":{},\"y\":{},\"heading_deg\":{},\"reliability\":{},\"status\":\"{}\",\"method\":\"{}\","
                       "\"message\":\"{}\"}}\n",
-                      cell(x), cell(y), cell(heading_deg), cell(reliability), status, method, message);
+                      FormatJson(x), FormatJson(y), FormatJson(heading_deg), FormatJson(reliability), status, method, message);
   } else {
     out = fmt::format("x_m          {}\ny_m          {}\nheading_deg  {}\nreliability  {}\nstatus       {}\nmethod       {}\n"
                       "message      {}\n",
-                      cell(x), cell(y), cell(heading_deg), cell(reliability), status, method, message);
+                      TableNum(x, kMDecimals), TableNum(y, kMDecimals),
+                      std::isfinite(heading_deg) ? TableHeadingDeg(DegToRad(heading_deg)) : "-",
+                      TableNum(reliability, kRatioDecimals), status, method, message);
   }
   WriteStdout(out);
   return ok ? kExitOk : kExitFailure;

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "engine/number_format.h"
 #include "engine/optics.h"
 #include "engine/onboard/units.h"
 #include "workbench/render/colour_map.h"
@@ -43,11 +44,7 @@ constexpr Rgb kFrameInk{0.30, 0.30, 0.33};
 
 Vector2d Dir(double a) { return {std::cos(a), std::sin(a)}; }
 
-std::string Fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
+std::string Fmt(const char* f, double v) { return FormatPrintf(f, v); }
 
 
 // the pixel sizes of one image: fonts and marks scale with the image height.

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/number_format.h"
 #include "engine/pose.h"
 #include "engine/precision_map.h"
 #include "engine/sweep.h"
@@ -13,12 +14,8 @@ namespace beams::tune {
 
 namespace {
 
-std::string Mm(double v) {
-  if (!std::isfinite(v)) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, v >= 100 ? "%.0f" : v >= 10 ? "%.1f" : "%.2f", v);
-  return buf;
-}
+// the HUD's millimetres: two decimals (10 um), "-" when there is no value.
+std::string Mm(double v) { return std::isfinite(v) ? FormatFixed(v, 2) : "-"; }
 
 RobotHud RobotNumbers(const SceneDef& s, const render::RobotFrame& rf) {
   RobotHud h;

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "engine/number_format.h"
 #include "engine/onboard/units.h"
 #include "workbench/render/image.h"
 
@@ -18,12 +19,6 @@ using Eigen::Vector2d;
 constexpr int kDragSteps = 8;
 // a robot's heading knob is dragged this far from the robot (a longer lever: finer angle).
 constexpr double kTurnLeverM = 0.8;
-
-std::string G(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 Eigen::Vector2i Px(const Vector2d& p) { return {static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))}; }
 
@@ -62,7 +57,7 @@ void SelectBeacon(TuneView& view, int b) {
   for (int k = 0; k < n && view.session().selected() != b; ++k) Press(view, "Tab");
 }
 
-std::string Where(const Vector2d& p) { return "(" + G(p.x()) + ", " + G(p.y()) + ")"; }
+std::string Where(const Vector2d& p) { return "(" + FormatSignificant(p.x()) + ", " + FormatSignificant(p.y()) + ")"; }
 
 std::string PxText(const Eigen::Vector2i& a, const Eigen::Vector2i& b) {
   return "[press " + std::to_string(a.x()) + "," + std::to_string(a.y()) + " release " + std::to_string(b.x()) + "," +
@@ -73,8 +68,8 @@ std::string PxText(const Eigen::Vector2i& a, const Eigen::Vector2i& b) {
 
 std::string HudLine(const SceneDef& scene, const Hud& hud) {
   const PrecisionSummary& s = hud.summary;
-  std::string line = "hud: worst_mm=" + G(s.max_mm) + " p95_mm=" + G(s.p95_mm) + " mean_mm=" + G(s.mean_mm) +
-                     " grid_mm=" + G(hud.cell_mm) + " coarse=" + (hud.coarse ? "1" : "0") +
+  std::string line = "hud: worst_mm=" + FormatSignificant(s.max_mm) + " p95_mm=" + FormatSignificant(s.p95_mm) + " mean_mm=" + FormatSignificant(s.mean_mm) +
+                     " grid_mm=" + FormatSignificant(hud.cell_mm) + " coarse=" + (hud.coarse ? "1" : "0") +
                      " collision_cells=" + std::to_string(s.collision_cells);
   for (size_t r = 0; r < hud.robots.size(); ++r) {
     const RobotHud& h = hud.robots[r];
@@ -117,7 +112,7 @@ ReplayResult ReplayScript(TuneView& view, const Script& script, const std::strin
         const Eigen::Vector2i a = Px(view.HeadingKnobPx(c.index));
         const Eigen::Vector2i b = Px(view.ToWindowPx(r.pose.pos_m + kTurnLeverM * Vector2d(std::cos(a_rad), std::sin(a_rad))));
         Drag(view, a, b);
-        note = r.name + " heading " + G(RadToDeg(s.robots[static_cast<size_t>(c.index)].pose.heading_rad)) + " deg " + PxText(a, b);
+        note = r.name + " heading " + FormatSignificant(RadToDeg(s.robots[static_cast<size_t>(c.index)].pose.heading_rad)) + " deg " + PxText(a, b);
         break;
       }
       case ScriptOp::kDragPixels: {
@@ -147,12 +142,12 @@ ReplayResult ReplayScript(TuneView& view, const Script& script, const std::strin
       case ScriptOp::kSetCode:
         SelectBeacon(view, c.index);
         Type(view, c.op == ScriptOp::kSetPower ? "P" : "K");
-        Type(view, G(c.value));
+        Type(view, FormatSignificant(c.value));
         Press(view, "Return");
         break;
       case ScriptOp::kSetLens:
         Type(view, "L");
-        Type(view, G(c.value));
+        Type(view, FormatSignificant(c.value));
         Press(view, "Return");
         break;
       case ScriptOp::kKey: view.Key(c.key); break;

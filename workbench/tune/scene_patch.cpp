@@ -8,6 +8,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "engine/number_format.h"
 #include "engine/onboard/units.h"
 
 namespace beams::tune {
@@ -244,12 +245,7 @@ bool OrderedJsonText(std::string_view original, const std::vector<FieldEdit>& ed
 
 std::string JsonNumber(double v) {
   // 12 significant digits (the scene writer's precision), then the shortest text.
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.12g", v);
-  v = std::strtod(buf, nullptr);
-  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  if (ec != std::errc()) return "0";
-  return std::string(buf, end);
+  return FormatJson(RoundSignificant(v, 12));
 }
 
 std::vector<FieldEdit> TuneEdits(const SceneDef& before, const SceneDef& after) {

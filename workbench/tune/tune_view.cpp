@@ -25,6 +25,7 @@
 #include <filesystem>
 #include <future>
 
+#include "engine/number_format.h"
 #include "engine/placement.h"
 #include "engine/onboard/units.h"
 #include "workbench/render/draw.h"
@@ -124,12 +125,6 @@ void Place(const Handle& h, const Vector2d& d) {
 }
 
 double Snap(double v, const SliderSpec& s) { return std::clamp(std::round(v / s.step) * s.step, s.min, s.max); }
-
-std::string Fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 double Smooth(double t) { return t * t * (3.0 - 2.0 * t); }
 
@@ -511,17 +506,17 @@ void TuneView::WidgetEvent(vtkObject* caller, unsigned long event) {
     stale_ |= kStaleScene;
     if (changed && kind == Drag::kBeacon) {
       const BeaconDef& b = s.beacons[static_cast<size_t>(index)];
-      Say(b.name + " at (" + Fmt("%.4f", b.pos_m.x()) + ", " + Fmt("%.4f", b.pos_m.y()) + ") m");
+      Say(b.name + " at (" + FormatPrintf("%.4f", b.pos_m.x()) + ", " + FormatPrintf("%.4f", b.pos_m.y()) + ") m");
     } else if (changed && kind == Drag::kRobot) {
       const RobotDef& r = s.robots[static_cast<size_t>(index)];
-      Say(r.name + " at (" + Fmt("%.4f", r.pose.pos_m.x()) + ", " + Fmt("%.4f", r.pose.pos_m.y()) + ") m");
+      Say(r.name + " at (" + FormatPrintf("%.4f", r.pose.pos_m.x()) + ", " + FormatPrintf("%.4f", r.pose.pos_m.y()) + ") m");
     } else if (changed && kind == Drag::kKnob) {
       const RobotDef& r = s.robots[static_cast<size_t>(index)];
-      Say(r.name + " heading " + Fmt("%.1f", RadToDeg(r.pose.heading_rad)) + " deg");
+      Say(r.name + " heading " + FormatPrintf("%.1f", RadToDeg(r.pose.heading_rad)) + " deg");
     } else if (changed && kind == Drag::kSlider) {
       const BeaconDef& b = s.beacons[static_cast<size_t>(session_->selected())];
-      if (index != 1) Say(index == 0 ? b.name + " LED power " + Fmt("%g", b.power_w * 1e3) + " mW"
-                                     : "lens area " + Fmt("%g", s.sensor.lens_area_m2 * 1e6) + " mm2");
+      if (index != 1) Say(index == 0 ? b.name + " LED power " + FormatPrintf("%g", b.power_w * 1e3) + " mW"
+                                     : "lens area " + FormatPrintf("%g", s.sensor.lens_area_m2 * 1e6) + " mm2");
     }
   }
 }
@@ -569,9 +564,9 @@ void TuneView::EntryKey(const std::string& sym, char code) {
     }
     const int sel = session_->selected();
     const BeaconDef& b = session_->scene().beacons[static_cast<size_t>(sel)];
-    if (what == Impl::Entry::kPower) Say(b.name + " LED power " + Fmt("%g", session_->SetPower(sel, v * 1e-3) * 1e3) + " mW");
+    if (what == Impl::Entry::kPower) Say(b.name + " LED power " + FormatPrintf("%g", session_->SetPower(sel, v * 1e-3) * 1e3) + " mW");
     else if (what == Impl::Entry::kCode) SetCode(sel, static_cast<int>(std::lround(v)));
-    else Say("lens area " + Fmt("%g", session_->SetLens(v * 1e-6) * 1e6) + " mm2");
+    else Say("lens area " + FormatPrintf("%g", session_->SetLens(v * 1e-6) * 1e6) + " mm2");
     SyncWidgets();
     stale_ |= kStaleScene;
     return;
@@ -614,7 +609,7 @@ void TuneView::OnKey() {
     const Vector2d d = sym == "Left" ? Vector2d(-step, 0) : sym == "Right" ? Vector2d(step, 0)
                        : sym == "Up" ? Vector2d(0, step) : Vector2d(0, -step);
     const Vector2d q = session_->MoveBeacon(sel, b.pos_m + d);
-    Say(b.name + " at (" + Fmt("%.4f", q.x()) + ", " + Fmt("%.4f", q.y()) + ") m");
+    Say(b.name + " at (" + FormatPrintf("%.4f", q.x()) + ", " + FormatPrintf("%.4f", q.y()) + ") m");
   } else if (sym == "c" || sym == "C") {
     // the next (previous) code of the family that no other beacon emits.
     const int nc = s.sensor.code_family_size;
@@ -626,14 +621,14 @@ void TuneView::OnKey() {
     Say(b.name + " code C" + std::to_string(session_->SetCode(sel, i)));
   } else if (sym == "plus" || sym == "equal" || sym == "minus") {
     const double p = session_->SetPower(sel, b.power_w + (sym == "minus" ? -kPowerStepW : kPowerStepW));
-    Say(b.name + " LED power " + Fmt("%g", p * 1e3) + " mW");
+    Say(b.name + " LED power " + FormatPrintf("%g", p * 1e3) + " mW");
   } else if (sym == "bracketright" || sym == "bracketleft") {
     const double a = session_->SetLens(s.sensor.lens_area_m2 + (sym == "bracketleft" ? -kLensStepM2 : kLensStepM2));
-    Say("lens area " + Fmt("%g", a * 1e6) + " mm2");
+    Say("lens area " + FormatPrintf("%g", a * 1e6) + " mm2");
   } else if ((sym == "comma" || sym == "period") && !s.robots.empty()) {
     const RobotDef& r = s.robots[static_cast<size_t>(m.robot)];
     const double h = session_->TurnRobot(m.robot, r.pose.heading_rad + (sym == "comma" ? kTurnStepRad : -kTurnStepRad));
-    Say(r.name + " heading " + Fmt("%.1f", RadToDeg(h)) + " deg");
+    Say(r.name + " heading " + FormatPrintf("%.1f", RadToDeg(h)) + " deg");
   } else if (sym == "P" || sym == "K" || sym == "L") {
     m.entry = sym == "P" ? Impl::Entry::kPower : sym == "K" ? Impl::Entry::kCode : Impl::Entry::kLens;
     m.entry_text.clear();
@@ -650,7 +645,7 @@ void TuneView::OnKey() {
     render::RgbaImage image;
     bool changed = false;
     std::string why;
-    const std::string name = session_->scene().name + "-tune-" + Fmt("%03.0f", ++m.png_counter) + ".png";
+    const std::string name = session_->scene().name + "-tune-" + FormatPrintf("%03.0f", ++m.png_counter) + ".png";
     const std::string path = (std::filesystem::path(options_.png_dir) / name).string();
     if (Frame(&image, &changed, &why) && render::WritePng(path, image, &why)) Say("wrote " + path);
     else Say("PNG not written: " + why);
@@ -703,8 +698,8 @@ void TuneView::Tick() {
       return;
     }
     m.anim_note = std::string("optimizer (") + ToString(PlacementOptionsFrom(session_->scene()).objective) + "): " +
-                  Fmt("%.3g", r.original.objective_mm) + " -> " + Fmt("%.3g", r.best.objective_mm) + " mm, " +
-                  std::to_string(r.evaluations) + " maps in " + Fmt("%.1f", r.seconds) + " s";
+                  FormatPrintf("%.3g", r.original.objective_mm) + " -> " + FormatPrintf("%.3g", r.best.objective_mm) + " mm, " +
+                  std::to_string(r.evaluations) + " maps in " + FormatPrintf("%.1f", r.seconds) + " s";
     session_->Begin("optimize");
     m.anim_step = 1;
     Say("animating to the optimizer's answer...");
@@ -750,12 +745,12 @@ void TuneView::ComposeOverlay() {
 
   // the HUD: the map's numbers, what each robot sees, the selection.
   std::string text = hud.ErrorLine() + "   " +
-                     (hud.coarse ? "(coarse " + Fmt("%.0f", hud.cell_mm) + " mm grid while dragging)"
-                                 : "(" + Fmt("%.0f", hud.cell_mm) + " mm grid, as beams map)");
+                     (hud.coarse ? "(coarse " + FormatPrintf("%.0f", hud.cell_mm) + " mm grid while dragging)"
+                                 : "(" + FormatPrintf("%.0f", hud.cell_mm) + " mm grid, as beams map)");
   for (size_t r = 0; r < hud.robots.size(); ++r) text += "\n" + hud.RobotLine(s, r);
   const BeaconDef& b = s.beacons[static_cast<size_t>(session_->selected())];
   text += "\nselected " + b.name + ": " + CodeLabel(b) + ", " +
-          Fmt("%g", b.power_w * 1e3) + " mW   lens " + Fmt("%g", s.sensor.lens_area_m2 * 1e6) + " mm\u00b2" +
+          FormatPrintf("%g", b.power_w * 1e3) + " mW   lens " + FormatPrintf("%g", s.sensor.lens_area_m2 * 1e6) + " mm\u00b2" +
           (session_->dirty() ? "   * unsaved changes" : "");
   render::TextStyle ts;
   ts.size_px = 14;
