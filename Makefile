@@ -25,8 +25,9 @@ test: build
 bench: build
 	./$(BUILD)/bench/beams_bench
 
+# SNAPSHOT_FLAGS=--remove-obsolete also deletes baselines that have no scene.
 snapshots-update: build
-	./scripts/snapshots-update $(BUILD)
+	./scripts/snapshots-update $(BUILD) $(SNAPSHOT_FLAGS)
 
 # every libFuzzer target for FUZZ_SECONDS each (clang, engine only, build-fuzz/).
 fuzz: deps

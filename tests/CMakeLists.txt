@@ -72,12 +72,14 @@ add_executable(beams_render_tests
   workbench_render_chart_test.cpp
   workbench_render_cli_test.cpp
   workbench_render_colour_map_test.cpp
+  workbench_render_compare_test.cpp
   workbench_render_draw_test.cpp
   workbench_render_image_test.cpp
   workbench_render_layers_test.cpp
   workbench_render_scene_render_test.cpp
   workbench_render_snapshot_test.cpp
   workbench_render_snapshots_test.cpp
+  workbench_snapshot_suite_cli_test.cpp
 )
 target_compile_definitions(beams_render_tests PRIVATE BEAMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BEAMS_BINARY_DIR="${PROJECT_BINARY_DIR}" BEAMS_EXE="$<TARGET_FILE:beams>")

@@ -11,6 +11,7 @@
 #include "engine/onboard/units.h"
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
+#include "workbench/drawing/drawing.h"
 #include "workbench/progress.h"
 
 namespace beams::cli {
@@ -23,6 +24,7 @@ struct OptimizeOptions {
   std::string objective;
   double collision_margin_deg = -1.0;  // < 0: the scene's
   std::string out_path;
+  std::string render_path;  // the comparison figure: the scene's placement against the optimum
   Format format = Format::kTable;
 };
 
@@ -68,6 +70,10 @@ int RunOptimize(const OptimizeOptions& opt) {
   if (opt.collision_margin_deg >= 0.0) po.collision_margin_rad = DegToRad(opt.collision_margin_deg);
   std::string why;
   if (!po.Validate(&why)) throw InputError("--beacons/--objective/--collision-margin-deg: " + why);
+  // the figure compares the two scene files: the optimum must be written.
+  if (!opt.render_path.empty() && opt.out_path.empty())
+    throw InputError("--render: expected -o FILE.json too (the figure compares " + opt.scene_path + " with it), found none");
+  if (!opt.render_path.empty()) AtomicFile probe(opt.render_path);  // its folder, checked before the search
   CatchInterrupt catching;
   Progress progress("beams optimize", 0, "starting placements");
   const PlacementResult r = OptimizePlacement(scene, po, [&](int64_t done, int64_t total) {
@@ -120,6 +126,17 @@ int RunOptimize(const OptimizeOptions& opt) {
     return ReportInterrupted(progress.DoneText() + "; the optimum above is the best placement found so far" +
                              (opt.out_path.empty() ? "" : ", " + opt.out_path + " was not written"));
   if (!opt.out_path.empty()) std::fprintf(stderr, "beams optimize: wrote %s\n", opt.out_path.c_str());
+  if (!opt.render_path.empty()) {
+    RenderCommand figure;
+    figure.scene_path = opt.scene_path;
+    figure.compare_path = opt.out_path;
+    figure.out_path = opt.render_path;
+    figure.quiet = true;
+    const int code = Drawing().render(figure);
+    if (code != kExitOk) return code;
+    std::fprintf(stderr, "beams optimize: wrote %s (%s against %s, docs/rendering.md \"Comparing placements\")\n",
+                 opt.render_path.c_str(), opt.scene_path.c_str(), opt.out_path.c_str());
+  }
   return kExitOk;
 }
 
@@ -138,6 +155,9 @@ void RegisterOptimize(CLI::App& app) {
                                "the table (default: the scene's placement.collision_margin_deg, 0)")
                    ->check(CLI::Range(0.0, 10.0));
                cmd->add_option("-o,--output", opt->out_path, "write the optimised scene (JSON)");
+               cmd->add_option("--render", opt->render_path,
+                               "with -o: a PNG of the scene's placement and the optimum side by side on one colour "
+                               "scale, and their difference (as render --compare)");
                AddFormatOption(cmd, &opt->format, false);
                return [opt] { return RunOptimize(*opt); };
              });

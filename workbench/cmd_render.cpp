@@ -1,6 +1,7 @@
 // `beams render`: one scene to a PNG on the off-screen path (docs/rendering.md), written
-// atomically; the scene's "render" section gives the defaults, options override them. The
-// options are parsed here; the drawing runs in the drawing module (drawing/drawing.h).
+// atomically, or with --compare two placements and their difference; the scene's "render"
+// section gives the defaults, options override them. The options are parsed here; the
+// drawing runs in the drawing module (drawing/drawing.h).
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
 #include "workbench/drawing/drawing.h"
@@ -33,6 +34,9 @@ void RegisterRender(CLI::App& app) {
                     "fixed heatmap colour scale MIN_MM,MAX_MM (default: the scene's render.heatmap_range_mm, else "
                     "each map's own); log when MIN_MM > 0 and MAX_MM > 20 MIN_MM");
     cmd->add_flag("--transparent", opt->transparent, "leave the background transparent (default: opaque)");
+    cmd->add_option("--compare", opt->compare_path,
+                    "a second scene B: draw the precision maps of both side by side on one colour scale (the scene's "
+                    "or --heatmap-range, else chosen from both) and their difference B - A");
     cmd->add_option("--fps", opt->fps, "frames per second of scene time for --frames (default 2)")->check(CLI::Range(0.01, 100.0));
     return [opt, watch] {
       const auto once = [opt] { return Drawing().render(*opt); };

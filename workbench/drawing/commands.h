@@ -6,6 +6,8 @@
 namespace beams::cli {
 
 int RunRender(const RenderCommand& command);
+void RenderImage(const RenderCommand& command, render::RgbaImage* image);
+std::string RendererVersionsOrThrow();
 int RunTune(const TuneCommand& command);
 
 }  // namespace beams::cli

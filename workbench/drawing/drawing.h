@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "workbench/render/chart.h"
+#include "workbench/render/image.h"
 
 namespace beams::cli {
 
@@ -35,6 +36,7 @@ struct RenderCommand {
   std::string heatmap_range;     // "MIN_MM,MAX_MM", empty: the scene's, else from each map
   bool transparent = false;      // leave the background transparent
   std::string compare_path;      // a second scene: both placements and their difference
+  bool quiet = false;            // no "wrote" line on stdout (a caller that reports itself)
 };
 
 // `beams tune` (cmd_tune.cpp).
@@ -54,6 +56,10 @@ struct DrawingModule {
   int abi = 0;
   size_t sizes[3] = {0, 0, 0};
   int (*render)(const RenderCommand&) = nullptr;
+  // the image `render` would write for a scene (no frames, no comparison), in memory.
+  void (*render_image)(const RenderCommand&, render::RgbaImage* image) = nullptr;
+  // render::RendererVersions: what turns scenes into pixels, one "name version" a line.
+  std::string (*renderer_versions)() = nullptr;
   int (*tune)(const TuneCommand&) = nullptr;
   // a chart to PNG, atomically (render::RenderChartPng).
   bool (*chart_png)(const render::ChartDef&, const std::string& path, int width_px, int height_px,
@@ -61,7 +67,7 @@ struct DrawingModule {
 };
 
 // raised whenever an entry point or one of the structs above changes.
-inline constexpr int kDrawingAbi = 2;
+inline constexpr int kDrawingAbi = 3;
 inline constexpr size_t kDrawingSizes[3] = {sizeof(RenderCommand), sizeof(TuneCommand), sizeof(render::ChartDef)};
 
 // the module, opened on first use: $BEAMS_DRAWING_MODULE if set, else libbeams_draw.so next

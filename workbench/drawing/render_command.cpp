@@ -12,7 +12,10 @@
 
 #include "workbench/cli_common.h"
 #include "workbench/drawing/commands.h"
+#include "engine/number_format.h"
+#include "workbench/render/compare_render.h"
 #include "workbench/render/image.h"
+#include "workbench/render/offscreen.h"
 #include "workbench/render/motion_layers.h"
 #include "workbench/render/scene_frame.h"
 #include "workbench/render/scene_render.h"
@@ -84,11 +87,17 @@ int RenderFrames(const RenderCommand& opt, const SceneDef& scene, const render::
   return kExitOk;
 }
 
-}  // namespace
+// a scene and what its command asks of it: the image options, the frame options and the
+// tracked run of robots on trajectories (null when none moves).
+struct Prepared {
+  SceneDef scene;
+  render::RenderOptions ro;
+  render::FrameOptions fo;
+  std::shared_ptr<const TrackResult> track;
+};
 
-int RunRender(const RenderCommand& opt) {
-  SceneDef scene = LoadSceneOrThrow(opt.scene_path);
-  if (opt.seed) scene.seed = *opt.seed;
+// the image options of a scene and the command's overrides, or InputError.
+render::RenderOptions ImageOptions(const RenderCommand& opt, const SceneDef& scene) {
   render::RenderOptions ro;
   std::string why;
   if (!render::RenderOptionsFrom(scene, &ro, &why)) throw InputError(opt.scene_path + ": render.layers: " + why);
@@ -98,34 +107,110 @@ int RunRender(const RenderCommand& opt) {
   if (!opt.layers.empty() && !render::ParseLayers(opt.layers, ro.layers, &ro.layers, &why))
     throw InputError("--layers: " + why);
   if (!ro.Validate(&why)) throw InputError((opt.size.empty() ? opt.scene_path + ": render." : std::string("--")) + why);
-  render::FrameOptions fo = render::FrameOptionsFrom(scene);
-  if (opt.turns) fo.turns = *opt.turns;
-  fo.precision_map = ro.layers.has(render::Layer::kHeatmap);
-  fo.estimates = ro.layers.has(render::Layer::kEllipses);
-  if (!fo.Validate(&why)) throw InputError("--" + why);
+  return ro;
+}
+
+Prepared Prepare(const RenderCommand& opt) {
+  Prepared p;
+  p.scene = LoadSceneOrThrow(opt.scene_path);
+  if (opt.seed) p.scene.seed = *opt.seed;
+  p.ro = ImageOptions(opt, p.scene);
+  p.fo = render::FrameOptionsFrom(p.scene);
+  if (opt.turns) p.fo.turns = *opt.turns;
+  p.fo.precision_map = p.ro.layers.has(render::Layer::kHeatmap);
+  p.fo.estimates = p.ro.layers.has(render::Layer::kEllipses);
+  std::string why;
+  if (!p.fo.Validate(&why)) throw InputError("--" + why);
   // robots on trajectories: the run is tracked once, each image shows one instant.
   bool moving = false;
-  for (const RobotDef& r : scene.robots) moving = moving || !r.trajectory.empty();
-  const std::shared_ptr<const TrackResult> track = moving ? render::TrackForImages(scene) : nullptr;
-  if (!opt.frames_dir.empty()) return RenderFrames(opt, scene, ro, fo, track);
-  if (opt.out_path.empty()) throw InputError("render: expected -o FILE.png or --frames DIR, found neither");
-  // the output folder is checked before any work.
-  AtomicFile out(opt.out_path);
+  for (const RobotDef& r : p.scene.robots) moving = moving || !r.trajectory.empty();
+  if (moving) p.track = render::TrackForImages(p.scene);
+  return p;
+}
 
-  const double t = opt.time_s ? *opt.time_s : (track ? track->duration_s : 0.0);
-  render::SceneFrame frame = render::BuildSceneFrame(track ? render::SceneAtInstant(scene, t) : scene, fo);
-  frame.motion = render::MotionOverlay{track, t};
+// the one image of a prepared scene, at --time (default: the end of the run).
+render::RgbaImage DrawImage(const RenderCommand& opt, const Prepared& p) {
+  const double t = opt.time_s ? *opt.time_s : (p.track ? p.track->duration_s : 0.0);
+  render::SceneFrame frame = render::BuildSceneFrame(p.track ? render::SceneAtInstant(p.scene, t) : p.scene, p.fo);
+  frame.motion = render::MotionOverlay{p.track, t};
   render::SceneRenderer renderer;
   render::RgbaImage image;
   render::RenderStats stats;
-  if (!renderer.Render(frame, ro, &image, &why, &stats)) throw RuntimeFailure("render: " + why);
-  if (!stats.layout_note.empty()) std::fprintf(stderr, "beams render: %s\n", stats.layout_note.c_str());
+  std::string why;
+  if (!renderer.Render(frame, p.ro, &image, &why, &stats)) throw RuntimeFailure("render: " + why);
+  if (!stats.layout_note.empty() && !opt.quiet) std::fprintf(stderr, "beams render: %s\n", stats.layout_note.c_str());
+  return image;
+}
+
+// the file name of a path, for titles.
+std::string FileName(const std::string& path) { return std::filesystem::path(path).filename().string(); }
+
+// --compare: the precision maps of two scenes on one scale and their difference
+// (workbench/render/compare_render.h).
+int RenderCompare(const RenderCommand& opt) {
+  if (!opt.frames_dir.empty() || !opt.layers.empty() || opt.time_s)
+    throw InputError("--compare: draws the precision maps of two scenes; --frames, --layers and --time do not apply");
+  if (opt.out_path.empty()) throw InputError("render --compare: expected -o FILE.png, found none");
+  SceneDef a = LoadSceneOrThrow(opt.scene_path);
+  SceneDef b = LoadSceneOrThrow(opt.compare_path);
+  const render::RenderOptions ro = ImageOptions(opt, a);
+  AtomicFile out(opt.out_path);
+  // only the maps are drawn: one turn per robot, no estimates.
+  auto frame_of = [](const SceneDef& s) {
+    render::FrameOptions fo = render::FrameOptionsFrom(s);
+    fo.turns = 1;
+    fo.estimates = false;
+    fo.precision_map = true;
+    return render::BuildSceneFrame(s, fo);
+  };
+  SetProgress("beams render: computing the precision map of " + opt.scene_path);
+  const render::SceneFrame fa = frame_of(a);
+  SetProgress("beams render: computing the precision map of " + opt.compare_path);
+  const render::SceneFrame fb = frame_of(b);
+  render::DifferenceMap diff;
+  std::string why;
+  if (!render::DifferenceOf(fa.map, fb.map, &diff, &why))
+    throw InputError("--compare: " + opt.compare_path + " against " + opt.scene_path + ": " + why);
+  render::RgbaImage image;
+  render::ComparisonStats stats;
+  if (!render::RenderComparison(fa, fb, FileName(opt.scene_path), FileName(opt.compare_path), ro, &image, &why, &stats))
+    throw RuntimeFailure("render: " + why);
   const std::string png = render::EncodePng(image);
   out.stream().write(png.data(), static_cast<std::streamsize>(png.size()));
   out.Commit();
-  std::printf("beams render: wrote %s (%dx%d, seed %llu, %d turns)\n", opt.out_path.c_str(), image.width, image.height,
-              static_cast<unsigned long long>(scene.seed), fo.turns);
+  if (!opt.quiet)
+    std::printf("beams render: wrote %s (%dx%d; A %s, B %s on one scale %s-%s mm; B - A within +-%s mm)\n",
+                opt.out_path.c_str(), image.width, image.height, opt.scene_path.c_str(), opt.compare_path.c_str(),
+                FormatPrintf("%g", stats.scale.lo_mm).c_str(), FormatPrintf("%g", stats.scale.hi_mm).c_str(),
+                FormatPrintf("%g", stats.difference_limit_mm).c_str());
   return kExitOk;
+}
+
+}  // namespace
+
+int RunRender(const RenderCommand& opt) {
+  if (!opt.compare_path.empty()) return RenderCompare(opt);
+  const Prepared p = Prepare(opt);
+  if (!opt.frames_dir.empty()) return RenderFrames(opt, p.scene, p.ro, p.fo, p.track);
+  if (opt.out_path.empty()) throw InputError("render: expected -o FILE.png or --frames DIR, found neither");
+  // the output folder is checked before any work.
+  AtomicFile out(opt.out_path);
+  const render::RgbaImage image = DrawImage(opt, p);
+  const std::string png = render::EncodePng(image);
+  out.stream().write(png.data(), static_cast<std::streamsize>(png.size()));
+  out.Commit();
+  if (!opt.quiet)
+    std::printf("beams render: wrote %s (%dx%d, seed %llu, %d turns)\n", opt.out_path.c_str(), image.width, image.height,
+                static_cast<unsigned long long>(p.scene.seed), p.fo.turns);
+  return kExitOk;
+}
+
+void RenderImage(const RenderCommand& opt, render::RgbaImage* image) { *image = DrawImage(opt, Prepare(opt)); }
+
+std::string RendererVersionsOrThrow() {
+  std::string text, why;
+  if (!render::RendererVersions(&text, &why)) throw RuntimeFailure("render: " + why);
+  return text;
 }
 
 }  // namespace beams::cli

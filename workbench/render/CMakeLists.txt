@@ -15,6 +15,7 @@ target_link_libraries(beams_image PUBLIC beams::engine PNG::PNG PRIVATE beams_wa
 # libbeams_scene: the VTK scene layer on the off-screen OSMesa path (docs/rendering.md).
 add_library(beams_scene STATIC
   chart.cpp
+  compare_render.cpp
   draw.cpp
   glx_shim.cpp
   motion_layers.cpp

@@ -13,6 +13,11 @@ constexpr Rgb kViridis[9] = {{0.267, 0.005, 0.329}, {0.283, 0.141, 0.458}, {0.25
                              {0.135, 0.659, 0.518}, {0.267, 0.749, 0.441}, {0.478, 0.821, 0.318}};
 constexpr Rgb kViridisEnd{0.993, 0.906, 0.144};
 
+// RdBu, 11 classes, from blue (#053061) to red (#67001f).
+constexpr Rgb kBlueRed[11] = {{0.020, 0.188, 0.380}, {0.129, 0.400, 0.675}, {0.263, 0.576, 0.765}, {0.573, 0.773, 0.871},
+                              {0.820, 0.898, 0.941}, {0.969, 0.969, 0.969}, {0.992, 0.859, 0.780}, {0.957, 0.647, 0.510},
+                              {0.839, 0.376, 0.302}, {0.698, 0.094, 0.169}, {0.404, 0.000, 0.122}};
+
 }  // namespace
 
 double NiceNumber(double v, bool up) {
@@ -39,6 +44,15 @@ Rgb MapColourAt(double t) {
   const double f = x - i;
   return {pts[i].r + f * (pts[i + 1].r - pts[i].r), pts[i].g + f * (pts[i + 1].g - pts[i].g),
           pts[i].b + f * (pts[i + 1].b - pts[i].b)};
+}
+
+Rgb DivergingColourAt(double t) {
+  const double x = std::clamp(t, 0.0, 1.0) * 10.0;
+  const int i = std::min(9, static_cast<int>(std::floor(x)));
+  const double f = x - i;
+  const Rgb& a = kBlueRed[i];
+  const Rgb& b = kBlueRed[i + 1];
+  return {a.r + f * (b.r - a.r), a.g + f * (b.g - a.g), a.b + f * (b.b - a.b)};
 }
 
 double MapFraction(double v, double lo, double hi, bool log) {

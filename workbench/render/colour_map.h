@@ -11,6 +11,10 @@ namespace beams::render {
 
 // viridis at t in [0, 1] (clamped).
 Rgb MapColourAt(double t);
+// the difference maps' diverging scale at t in [0, 1] (clamped): ColorBrewer's RdBu
+// reversed, dark blue at 0, near-white at 0.5, dark red at 1 (readable by colour-blind
+// people; blue is "lower", red "higher").
+Rgb DivergingColourAt(double t);
 // where v falls between lo and hi, in [0, 1].
 double MapFraction(double v, double lo, double hi, bool log);
 Rgb MapColour(double v, double lo, double hi, bool log);

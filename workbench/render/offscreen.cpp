@@ -6,7 +6,10 @@
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkRendererCollection.h>
+#include <vtkFreeTypeTools.h>
 #include <vtkSmartPointer.h>
+#include <vtkVersion.h>
+#include <png.h>
 
 #include <cstring>
 #include <vector>
@@ -165,5 +168,25 @@ bool OffscreenWindow::Render(RgbaImage* frame, std::string* why) {
 }
 
 std::string OffscreenWindow::GlRendererString() const { return impl_->renderer; }
+
+bool RendererVersions(std::string* text, std::string* why) {
+  OffscreenWindow window;
+  if (!window.Init(16, 16, why)) return false;
+  const std::string gl = window.GlRendererString();
+  // the number after `key` in the GL strings ("Mesa 22.3.6", "LLVM 15.0.6,").
+  auto after = [&gl](const std::string& key) {
+    const size_t at = gl.find(key);
+    if (at == std::string::npos) return std::string("unknown");
+    const size_t start = at + key.size();
+    return gl.substr(start, gl.find_first_of(",) ", start) - start);
+  };
+  FT_Int major = 0, minor = 0, patch = 0;
+  FT_Library* library = vtkFreeTypeTools::GetInstance()->GetLibrary();
+  if (library) FT_Library_Version(*library, &major, &minor, &patch);
+  *text = "mesa " + after("Mesa ") + "\nllvm " + after("LLVM ") + "\ngl " + gl + "\nfreetype " + std::to_string(major) + "." +
+          std::to_string(minor) + "." + std::to_string(patch) + "\nvtk " + vtkVersion::GetVTKVersion() + "\nlibpng " +
+          png_get_libpng_ver(nullptr) + "\n";
+  return true;
+}
 
 }  // namespace beams::render

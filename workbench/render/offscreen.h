@@ -53,6 +53,12 @@ class OffscreenWindow {
   std::unique_ptr<Impl> impl_;
 };
 
+// what turns a scene into pixels, whose upgrades can change them (llvmpipe rasterises,
+// FreeType draws the glyphs): lines "mesa 22.3.6", "llvm 15.0.6", "gl <renderer string>",
+// "freetype 2.12.1", "vtk 9.1.0", "libpng 1.6.39", as this process runs them. False and
+// *why when no GL context can be made.
+bool RendererVersions(std::string* text, std::string* why);
+
 // keeps the GLX shim linked into every program that renders (referenced by offscreen.cpp).
 int GlxShimAnchor();
 

@@ -15,11 +15,12 @@
 #include "workbench/render/draw.h"
 #include "workbench/render/motion_layers.h"
 #include "workbench/render/offscreen.h"
+#include "workbench/render/scene_parts.h"
 #include "workbench/render/style.h"
 
 namespace beams::render {
 
-namespace {
+namespace parts {
 
 using Eigen::Vector2d;
 
@@ -28,8 +29,6 @@ constexpr double kZTable = 0.000, kZHeat = 0.001, kZGrid = 0.002, kZBorder = 0.0
                  kZWindow = 0.005, kZRay = 0.006, kZRobot = 0.007, kZEllipse = 0.008, kZBeacon = 0.009,
                  kZFrame = 0.010;
 
-constexpr Rgb kHall{0.925, 0.925, 0.918};
-constexpr Rgb kTableFill{0.976, 0.965, 0.937};
 constexpr Rgb kGridMinor{0.886, 0.867, 0.816};
 constexpr Rgb kGridMajor{0.776, 0.749, 0.671};
 constexpr Rgb kRobotColour{0.20, 0.32, 0.55};
@@ -38,40 +37,11 @@ constexpr Rgb kTrueRay{0.15, 0.15, 0.15};
 constexpr Rgb kRejected{0.80, 0.10, 0.10};
 constexpr Rgb kEllipseColour{0.78, 0.08, 0.28};
 constexpr Rgb kScatter{0.10, 0.10, 0.10};
-constexpr Rgb kNoFix{0.62, 0.62, 0.62};
-constexpr Rgb kPanel{0.97, 0.97, 0.97};
-constexpr Rgb kFrameInk{0.30, 0.30, 0.33};
 
 Vector2d Dir(double a) { return {std::cos(a), std::sin(a)}; }
 
 std::string Fmt(const char* f, double v) { return FormatPrintf(f, v); }
 
-
-// the pixel sizes of one image: fonts and marks scale with the image, 1 at 1600 x 1100,
-// more slowly than the image itself so that small images keep readable text (8 px at least).
-struct Metrics {
-  double s = 1.0;
-  int title = 24, body = 15, small = 13, label = 14;
-  int title_h = 64, caption_h = 54, pad = 14;
-  double beacon_px = 8.0;
-  explicit Metrics(int w, int h) {
-    const double k = std::min(w / 1600.0, h / 1100.0);
-    s = std::clamp(0.4 + 0.6 * k, 0.6, 1.6);
-    auto px = [&](double v) { return static_cast<int>(std::lround(v * s)); };
-    title = px(24);
-    body = px(15);
-    small = px(13);
-    label = px(14);
-    title_h = px(64);
-    caption_h = px(54);
-    pad = px(14);
-    beacon_px = 8.0 * s;
-  }
-};
-
-// `text` in lines no wider than `width_px` in `style`, existing line breaks kept: broken
-// between fields ("   " separates the caption's) where it can, else between words; a word
-// wider than that gets a line of its own.
 std::string Wrap(const std::string& text, const TextStyle& style, double width_px) {
   auto fits = [&](const std::string& line) { return TextSize(line, style).x() <= width_px; };
   // greedy: pieces joined by `sep` while the line fits.
@@ -113,17 +83,6 @@ struct Inset {
   Vector2d centre_m{0.0, 0.0};
   double half_m = 0.01;  // half the side of the square region shown
   PixelRect rect;
-};
-
-struct Ctx {
-  const SceneFrame& frame;
-  const RenderOptions& options;
-  const Metrics& m;
-  double heat_lo = 0.0, heat_hi = 1.0;
-  bool heat_log = false;
-  bool heat_fixed = false;
-  bool inset = false;  // drawing into an inset: no labels, thinner context
-  int legend_px = 13;  // legend font (the small font, smaller when the panel is narrow)
 };
 
 Rgb BeaconColour(int b) { return PaletteColour(b); }
@@ -392,12 +351,6 @@ void DrawBeacons(View& v, const Ctx& c) {
 
 // ---- side panel ----
 
-struct LegendEntry {
-  enum Kind { kLine, kDashed, kFill, kSquare, kDot } kind;
-  Rgb colour;
-  std::string text;
-};
-
 std::vector<LegendEntry> LegendEntries(const Ctx& c) {
   const LayerSet& L = c.options.layers;
   std::vector<LegendEntry> e;
@@ -426,7 +379,6 @@ std::vector<LegendEntry> LegendEntries(const Ctx& c) {
 // the legend's rows: their height in pixels for a font size.
 double LegendRow(const Ctx& c) { return std::max(22 * c.m.s * c.legend_px / c.m.small, 1.25 * c.legend_px); }
 
-// the width the legend needs at a font size: swatch, gap and the widest entry.
 double LegendWidth(const std::vector<LegendEntry>& entries, const Metrics& m, int font_px) {
   TextStyle ts;
   ts.size_px = font_px;
@@ -435,9 +387,7 @@ double LegendWidth(const std::vector<LegendEntry>& entries, const Metrics& m, in
   return 38 * m.s + w;
 }
 
-// draws the legend from the top `y` down; returns the y below it.
-double DrawLegend(View& page, const Ctx& c, double x, double y) {
-  const std::vector<LegendEntry> entries = LegendEntries(c);
+double DrawLegendEntries(View& page, const Ctx& c, const std::vector<LegendEntry>& entries, double x, double y) {
   if (entries.empty()) return y;
   const double row = LegendRow(c), sw = 28 * c.m.s;
   TextStyle head;
@@ -467,6 +417,9 @@ double DrawLegend(View& page, const Ctx& c, double x, double y) {
   return y - 8 * c.m.s;
 }
 
+// the scene's legend from the top `y` down; returns the y below it.
+double DrawLegend(View& page, const Ctx& c, double x, double y) { return DrawLegendEntries(page, c, LegendEntries(c), x, y); }
+
 // the colour bar's summary under it: the map's figures and where its scale comes from.
 std::string ColourBarNote(const Ctx& c) {
   const PrecisionSummary& sum = c.frame.map.summary;
@@ -477,13 +430,14 @@ std::string ColourBarNote(const Ctx& c) {
          " mm (" + Fmt("%g", c.frame.map.cell_m * 1e3) + " mm cells)\n" + scale;
 }
 
-// a horizontal colour bar with its title and ticks; returns the y below it.
-double DrawColourBar(View& page, const Ctx& c, double x, double y, double w) {
+double DrawBar(View& page, const Ctx& c, double x, double y, double w, const std::string& title,
+               const std::function<Rgb(double)>& colour_at, const std::vector<std::pair<double, std::string>>& ticks,
+               const std::string& note_text) {
   TextStyle head;
   head.size_px = c.m.body;
   head.bold = true;
   head.v = VAlign::kTop;
-  page.TextPx("1-sigma position error (mm)", x, y, head);
+  page.TextPx(title, x, y, head);
   y -= 26 * c.m.s;
   const double h = 18 * c.m.s;
   const int n = 128;
@@ -493,7 +447,7 @@ double DrawColourBar(View& page, const Ctx& c, double x, double y, double w) {
     const double t0 = static_cast<double>(i) / n, t1 = static_cast<double>(i + 1) / n;
     lo.push_back({x + t0 * w, y - h});
     hi.push_back({x + t1 * w, y});
-    col.push_back(MapColourAt((t0 + t1) / 2));
+    col.push_back(colour_at((t0 + t1) / 2));
   }
   page.Cells(lo, hi, col, 0.5);
   page.Line({{x, y - h}, {x + w, y - h}, {x + w, y}, {x, y}}, kInk, 1.0, 0.6, 0.0, true);
@@ -501,20 +455,27 @@ double DrawColourBar(View& page, const Ctx& c, double x, double y, double w) {
   ts.size_px = c.m.small;
   ts.h = HAlign::kCentre;
   ts.v = VAlign::kTop;
-  for (double t : MapTicks(c.heat_lo, c.heat_hi, c.heat_log)) {
-    const double f = MapFraction(t, c.heat_lo, c.heat_hi, c.heat_log);
+  for (const auto& [f, label] : ticks) {
     const double px = x + f * w;
     page.Line({{px, y - h}, {px, y - h - 5 * c.m.s}}, kInk, 1.0, 0.6);
-    page.TextPx(Fmt("%g", t), px, y - h - 7 * c.m.s, ts);
+    page.TextPx(label, px, y - h - 7 * c.m.s, ts);
   }
   y -= h + 26 * c.m.s;
   TextStyle note;
   note.size_px = c.legend_px;
   note.colour = kMutedInk;
   note.v = VAlign::kTop;
-  const std::string text = Wrap(ColourBarNote(c), note, w);
+  const std::string text = Wrap(note_text, note, w);
   page.TextPx(text, x, y, note);
   return y - TextSize(text, note).y() - 10 * c.m.s;
+}
+
+// the heatmap's colour bar (viridis, the map's scale) with its summary; returns the y below it.
+double DrawColourBar(View& page, const Ctx& c, double x, double y, double w) {
+  std::vector<std::pair<double, std::string>> ticks;
+  for (double t : MapTicks(c.heat_lo, c.heat_hi, c.heat_log))
+    ticks.emplace_back(MapFraction(t, c.heat_lo, c.heat_hi, c.heat_log), Fmt("%g", t));
+  return DrawBar(page, c, x, y, w, "1-sigma position error (mm)", MapColourAt, ticks, ColourBarNote(c));
 }
 
 // the insets worth showing: robot 0's ellipse and scatter, the beacon whose window or
@@ -619,7 +580,9 @@ std::string CaptionText(const SceneFrame& f) {
   return line1 + "\n" + line2;
 }
 
-}  // namespace
+}  // namespace parts
+
+using namespace parts;
 
 bool HeatmapRange::Validate(std::string* why) const {
   if (!set || (std::isfinite(min_mm) && std::isfinite(max_mm) && min_mm >= 0.0 && max_mm > min_mm)) return true;
@@ -627,7 +590,9 @@ bool HeatmapRange::Validate(std::string* why) const {
   return false;
 }
 
-HeatScale ChooseHeatScale(const PrecisionMap& map, const HeatmapRange& range) {
+HeatScale ChooseHeatScale(const PrecisionMap& map, const HeatmapRange& range) { return ChooseHeatScale({&map}, range); }
+
+HeatScale ChooseHeatScale(const std::vector<const PrecisionMap*>& maps, const HeatmapRange& range) {
   HeatScale h;
   if (range.set) {
     h.lo_mm = range.min_mm;
@@ -636,12 +601,15 @@ HeatScale ChooseHeatScale(const PrecisionMap& map, const HeatmapRange& range) {
     h.fixed = true;
     return h;
   }
-  double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
-  for (double v : map.values_mm)
-    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+  double lo = std::numeric_limits<double>::infinity(), hi = 0.0, p95 = 0.0;
+  for (const PrecisionMap* map : maps) {
+    for (double v : map->values_mm)
+      if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+    if (map->summary.p95_mm > p95) p95 = map->summary.p95_mm;
+  }
   if (!(hi > 0)) lo = 0.1, hi = 1.0;
   // near-singular cells would stretch the scale: it saturates at 4x the 95th percentile.
-  if (map.summary.p95_mm > 0) hi = std::min(hi, 4.0 * map.summary.p95_mm);
+  if (p95 > 0) hi = std::min(hi, 4.0 * p95);
   ChooseMapRange(lo, hi, &h.lo_mm, &h.hi_mm, &h.log);
   return h;
 }

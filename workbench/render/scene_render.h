@@ -40,6 +40,9 @@ struct HeatScale {
   bool fixed = false;  // from a HeatmapRange
 };
 HeatScale ChooseHeatScale(const PrecisionMap& map, const HeatmapRange& range);
+// one scale for several maps (figures that compare them): `range` when it is set, else the
+// range around all their values, saturating at 4x the largest 95th percentile.
+HeatScale ChooseHeatScale(const std::vector<const PrecisionMap*>& maps, const HeatmapRange& range);
 
 struct RenderOptions {
   int width_px = 1600;

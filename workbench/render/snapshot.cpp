@@ -53,13 +53,16 @@ CompareResult CompareImages(const RgbaImage& a, const RgbaImage& b, const Compar
 }
 
 std::string CompareResult::Describe(const CompareOptions& o) const {
+  return std::string(same ? "same" : "different") + ": " + Metric(o);
+}
+
+std::string CompareResult::Metric(const CompareOptions& o) const {
   char buf[320];
-  if (!same_size) return "different: the images differ in size";
+  if (!same_size) return "the images differ in size";
   std::snprintf(buf, sizeof buf,
-                "%s: %ld pixels differ by more than %d/255 in a channel (allowed %d); max channel difference %d, "
-                "mean %.4f",
-                same ? "same" : "different", differing_pixels, o.channel_threshold, o.max_differing_pixels,
-                max_channel_difference, mean_abs_difference);
+                "%ld pixels differ by more than %d/255 in a channel (allowed %d); max channel difference %d, mean %.4f",
+                differing_pixels, o.channel_threshold, o.max_differing_pixels, max_channel_difference,
+                mean_abs_difference);
   std::string s = buf;
   if (differing_pixels > 0) {
     std::snprintf(buf, sizeof buf, "; differing region x %d..%d, y %d..%d (top row 0)", bbox_x0, bbox_x1, bbox_y0, bbox_y1);

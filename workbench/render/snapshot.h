@@ -29,8 +29,12 @@ struct CompareResult {
   double mean_abs_difference = 0; // mean |a - b| over all channels (0..255)
   int bbox_x0 = 0, bbox_y0 = 0, bbox_x1 = -1, bbox_y1 = -1;  // differing region (inclusive)
 
-  // "same: 0 pixels differ (threshold 16/255, max channel difference 3)" and the like.
+  // "same: 0 pixels differ by more than 4/255 in a channel (allowed 0); ..." and the like:
+  // the verdict, then Metric.
   std::string Describe(const CompareOptions& options) const;
+  // the figures behind the verdict: "0 pixels differ by more than 4/255 in a channel
+  // (allowed 0); max channel difference 3, mean 0.0012", the differing region when any.
+  std::string Metric(const CompareOptions& options) const;
 };
 
 CompareResult CompareImages(const RgbaImage& expected, const RgbaImage& actual, const CompareOptions& options);
