@@ -81,10 +81,22 @@ TEST(DivergingScale, IsBlueBelowWhiteAtTheMiddleRedAbove) {
   EXPECT_NEAR(mid.r, 0.969, 1e-3);
   EXPECT_NEAR(mid.g, 0.969, 1e-3);
   EXPECT_NEAR(mid.b, 0.969, 1e-3);
-  // symmetric in lightness about the middle: mean channel of t and 1 - t within 0.08.
-  for (double t : {0.1, 0.2, 0.3, 0.4}) {
-    const Rgb a = DivergingColourAt(t), b = DivergingColourAt(1.0 - t);
-    EXPECT_NEAR((a.r + a.g + a.b) / 3, (b.r + b.g + b.b) / 3, 0.08) << t;
+  // CIE L* of an sRGB colour: equal steps from 0 look equal on both sides.
+  auto lightness = [](const Rgb& c) {
+    auto lin = [](double v) { return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4); };
+    const double y = 0.2126 * lin(c.r) + 0.7152 * lin(c.g) + 0.0722 * lin(c.b);
+    return 116.0 * (y > 0.008856 ? std::cbrt(y) : 7.787 * y + 16.0 / 116.0) - 16.0;
+  };
+  // lighter towards 0 on both sides, and symmetric: RdBu's classes differ by at most 4.1 L*
+  // between t and 1 - t (at t = 0.1: 42.5 against 38.4).
+  double last_lo = 0.0, last_hi = 0.0;
+  for (double t : {0.0, 0.1, 0.2, 0.3, 0.4, 0.5}) {
+    const double lo_side = lightness(DivergingColourAt(t)), hi_side = lightness(DivergingColourAt(1.0 - t));
+    EXPECT_NEAR(lo_side, hi_side, 4.5) << t;
+    EXPECT_GT(lo_side, last_lo) << t;
+    EXPECT_GT(hi_side, last_hi) << t;
+    last_lo = lo_side;
+    last_hi = hi_side;
   }
   // clamped outside [0, 1].
   EXPECT_DOUBLE_EQ(DivergingColourAt(-3.0).b, lo.b);
@@ -118,7 +130,7 @@ TEST(HeatScaleOfTwoMaps, CoversBothAndSaturatesAtTheLargerP95) {
 
 SceneDef Load(const std::string& name) {
   const SceneLoadResult r = LoadScene(beams::testing::SourcePath("scenes/" + name));
-  EXPECT_TRUE(r.ok) << r.error;
+  EXPECT_TRUE(r.ok) << r.message;
   return r.scene;
 }
 
@@ -156,7 +168,7 @@ TEST(ComparisonFigure, DrawsTheDifferenceOnItsScaleAndBothMapsOnOne) {
   EXPECT_FALSE(st.scale.fixed);
   EXPECT_DOUBLE_EQ(st.difference_limit_mm, DifferenceLimit_mm(st.difference));
   // cell centres between grid lines: the drawn colour is the value's on each scale.
-  for (const Eigen::Vector2d p : {Eigen::Vector2d(1.05, 1.05), Eigen::Vector2d(0.35, 1.65), Eigen::Vector2d(2.25, 0.45)}) {
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(1.05, 1.05), Eigen::Vector2d(0.35, 1.65), Eigen::Vector2d(2.25, 0.45)}) {
     const int i = static_cast<int>(p.x() / a.map.cell_m), j = static_cast<int>(p.y() / a.map.cell_m);
     const size_t cell = static_cast<size_t>(j) * a.map.nx + i;
     ASSERT_TRUE(std::isfinite(a.map.values_mm[cell]) && std::isfinite(b.map.values_mm[cell]));

@@ -141,9 +141,14 @@ TEST(SnapshotTest, ReportHoldsEachSceneImagesStatusAndMetric) {
   EXPECT_NE(html.find("beta: <span class=\"different\">different</span>"), std::string::npos);
   EXPECT_NE(html.find("alpha: <span class=\"same\">same</span>"), std::string::npos);
   EXPECT_NE(html.find("pixels differ by more than 4/255"), std::string::npos);
-  // the report copies its images: the page needs nothing outside its folder.
-  EXPECT_EQ(html.find(s.baseline), html.find("<code>" + s.baseline));
-  EXPECT_EQ(html.find("file://"), std::string::npos);
+  // the report copies its images: the page refers to nothing outside its folder.
+  const std::regex ref(R"re((src|href)="([^"]*)")re");
+  int refs = 0;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), ref); it != std::sregex_iterator(); ++it, ++refs)
+    EXPECT_EQ((*it)[2].str().find('/'), std::string::npos) << (*it)[2];
+  EXPECT_EQ(refs, 12);  // 2 scenes x 3 images, each shown and linked
+  // the different scene comes first.
+  EXPECT_LT(html.find("id=\"beta\""), html.find("id=\"alpha\""));
 }
 
 TEST(SnapshotTest, BadInputExitsTwoWithAMessage) {

@@ -114,8 +114,8 @@ std::string Html(const std::string& text) {
   return out;
 }
 
-// the report's page: one section per row, its images side by side (each a file next to
-// the page), status and metric; self-contained in its folder.
+// the report's page: one section per row (the failing ones first), its images side by side
+// (each a file next to the page), status and metric; self-contained in its folder.
 std::string ReportHtml(const SnapshotTestOptions& opt, const std::vector<Row>& rows, const std::string& summary) {
   std::string h =
       "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>beams snapshot report</title>\n"
@@ -131,7 +131,12 @@ std::string ReportHtml(const SnapshotTestOptions& opt, const std::vector<Row>& r
        "/255; a scene is different when more than " + std::to_string(opt.compare.max_differing_pixels) +
        " pixels differ. When a change is intended, bless it with <code>beams snapshot test " + Html(opt.scenes_dir) +
        " --baseline " + Html(opt.baseline_dir) + " --update</code>.</p>\n";
-  for (const Row& r : rows) {
+  // what needs a look first, then the same ones, each in its order.
+  std::vector<const Row*> order;
+  for (const Row& r : rows) order.push_back(&r);
+  std::stable_partition(order.begin(), order.end(), [](const Row* r) { return r->status != Status::kSame; });
+  for (const Row* row : order) {
+    const Row& r = *row;
     h += "<section id=\"" + Html(r.name) + "\"><h2>" + Html(r.name) + ": <span class=\"" + StatusName(r.status) + "\">" +
          StatusName(r.status) + "</span></h2>\n<p>" + Html(r.detail) + (r.action.empty() ? "" : "; " + Html(r.action)) +
          "</p>\n";

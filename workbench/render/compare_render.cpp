@@ -27,8 +27,9 @@ constexpr double kZMap = 0.001, kZBeacon = 0.009;
 const Rgb kBOnlyStripe = DivergingColourAt(0.0);
 const Rgb kAOnlyStripe = DivergingColourAt(1.0);
 
+// diagonal stripes, one third coloured, 12 px apart at the default size.
 bool Striped(double x_px, double y_px, double s) {
-  return static_cast<long>(std::floor((x_px + y_px) / (5.0 * s))) % 2 == 0;
+  return static_cast<long>(std::floor((x_px + y_px) / (4.0 * s))) % 3 == 0;
 }
 
 uint8_t Byte(double ch) { return static_cast<uint8_t>(std::lround(std::clamp(ch, 0.0, 1.0) * 255.0)); }
