@@ -79,6 +79,8 @@ TEST(SnapshotTest, UpdateBlessesThenSameChangedMissingAndObsoleteFail) {
   EXPECT_TRUE(StartsWith(LineOf(same.out, "alpha"), "same      alpha: 0 pixels differ")) << same.out;
   EXPECT_TRUE(StartsWith(LineOf(same.out, "beta"), "same      beta:")) << same.out;
   EXPECT_EQ(LineOf(same.out, "not_marked"), "");
+  const CliResult full = RunBeamsWith({"snapshot", "test", s.scenes, "--baseline", s.baseline}, StdoutTo("/dev/full"));
+  EXPECT_EQ(full.exit_code, 1) << full.err;  // lines that cannot be written: not a pass
   const auto stamp = fs::last_write_time(s.baseline + "/alpha.png");
   ASSERT_EQ(s.Test({"--update"}).exit_code, 0);
   EXPECT_EQ(fs::last_write_time(s.baseline + "/alpha.png"), stamp);
@@ -164,6 +166,7 @@ TEST(SnapshotTest, BadInputExitsTwoWithAMessage) {
       {{"snapshot", "test", s.scenes, "--baseline", s.baseline, "--remove-obsolete"}, "only with --update"},
       {{"snapshot", "test", s.scenes, "--baseline", s.baseline, "--threshold", "300"}, "channel threshold"},
       {{"snapshot", "test", s.scenes}, "--baseline"},
+      {{"snapshot", "test", s.scenes, "--baseline", s.scenes, "--report", s.scenes}, "other than the baselines'"},
   };
   for (const Case& c : cases) {
     const CliResult r = RunBeams(c.args);

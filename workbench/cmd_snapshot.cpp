@@ -193,9 +193,14 @@ int RunTest(const SnapshotTestOptions& opt) {
     throw InputError(opt.scenes_dir + ": expected scenes with \"render\": {\"snapshot\": true}, found none among " +
                      std::to_string(files.size()) + " scene files");
   NeedFolder("--baseline", opt.baseline_dir, opt.update);
-  if (!opt.report_dir.empty()) NeedFolder("--report", opt.report_dir, true);
-  std::vector<std::string> obsolete;
   std::error_code ec;
+  if (!opt.report_dir.empty()) {
+    NeedFolder("--report", opt.report_dir, true);
+    // the report's copies would read as baselines.
+    if (fs::equivalent(opt.report_dir, opt.baseline_dir, ec))
+      throw InputError("--report: expected a folder other than the baselines', found \"" + opt.report_dir + "\"");
+  }
+  std::vector<std::string> obsolete;
   for (const auto& e : fs::directory_iterator(opt.baseline_dir, ec)) {
     if (e.path().extension() != ".png" || !e.is_regular_file()) continue;
     const std::string stem = e.path().stem().string();
@@ -326,7 +331,9 @@ void RegisterSnapshot(CLI::App& app) {
                AddMetricOptions(compare, &c->compare);
                auto t = std::make_shared<SnapshotTestOptions>();
                CLI::App* test = cmd->add_subcommand(
-                   "test", "render every scene of a folder marked \"snapshot\": true and compare it with its baseline PNG");
+                   "test",
+                   "render every scene of a folder marked \"snapshot\": true and compare it with its baseline PNG (exit 0 all "
+                   "same, 1 any different, missing or obsolete, 2 bad input)");
                test->add_option("scenes", t->scenes_dir, "folder of scene files (*.json); those with render.snapshot true")
                    ->required();
                test->add_option("--baseline", t->baseline_dir, "folder of the baseline PNGs, <scene>.png")->required();
