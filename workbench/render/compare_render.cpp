@@ -193,38 +193,18 @@ bool RenderComparison(const SceneFrame& a, const SceneFrame& b, const std::strin
   std::vector<PlacedText> texts;
 
   // title band: what is compared; caption band: the scenes and the maps' cells.
-  TextStyle title_style;
-  title_style.size_px = m.title;
-  title_style.bold = true;
-  title_style.v = VAlign::kCentre;
-  TextStyle desc_style;
-  desc_style.size_px = m.body;
-  desc_style.colour = kMutedInk;
-  desc_style.v = VAlign::kCentre;
-  TextStyle cap_style;
-  cap_style.size_px = m.small;
-  cap_style.colour = kMutedInk;
-  cap_style.v = VAlign::kCentre;
-  const std::string title = "Placements compared";
-  const double title_w = TextSize(title, title_style).x(), desc_x = m.pad + title_w + 18 * m.s;
-  const std::string description =
-      Wrap("A = " + a_label + ", B = " + b_label + ": the 1-sigma position error of both on one scale, and B - A",
-           desc_style, W - desc_x - m.pad);
   auto scene_line = [](const char* which, const SceneDef& s) {
     return std::string(which) + " scene " + s.name + ", " + std::to_string(s.beacons.size()) + " beacons";
   };
-  const std::string caption =
-      Wrap(scene_line("A", a.scene) + "   " + scene_line("B", b.scene) + "   maps: 1-sigma semi-major axis of the "
-           "predicted position error in " + Fmt("%g", a.map.cell_m * 1e3) + " mm cells (docs/rendering.md)",
-           cap_style, W - 2.0 * m.pad);
-  const int title_h = std::max(m.title_h, static_cast<int>(std::lround(TextSize(description, desc_style).y() + 30 * m.s)));
-  const int caption_h = std::max(m.caption_h, static_cast<int>(std::lround(TextSize(caption, cap_style).y() + 24 * m.s)));
-
+  const Bands bands = LayoutBands(
+      m, W, "Placements compared",
+      "A = " + a_label + ", B = " + b_label + ": the 1-sigma position error of both on one scale, and B - A",
+      scene_line("A", a.scene) + "   " + scene_line("B", b.scene) + "   maps: 1-sigma semi-major axis of the predicted "
+          "position error in " + Fmt("%g", a.map.cell_m * 1e3) + " mm cells (docs/rendering.md)");
+  const int title_h = bands.title_h, caption_h = bands.caption_h;
   View page(win, W, H, {0, 0, W, H}, {0.5 * W, 0.5 * H}, 1.0, kPaper);
   page.LogTexts(&texts);
-  page.TextPx(title, m.pad, H - 0.5 * title_h, title_style);
-  page.TextPx(description, desc_x, H - 0.5 * title_h, desc_style);
-  page.TextPx(caption, m.pad, 0.5 * caption_h, cap_style);
+  DrawBands(page, m, H, bands);
 
   // four cells: A | B over B - A | colour bars.
   const int col_w = W / 2, row_h = (H - title_h - caption_h) / 2;

@@ -52,6 +52,19 @@ struct Metrics {
 // wider than that gets a line of its own.
 std::string Wrap(const std::string& text, const TextStyle& style, double width_px);
 
+// the title band (a bold title, the muted description wrapped beside it) and the caption
+// band (muted, wrapped to the width) of an image: styles, wrapped texts and band heights.
+struct Bands {
+  std::string title, description, caption;
+  TextStyle title_style, description_style, caption_style;
+  double description_x = 0.0;  // where the description starts, px
+  int title_h = 0, caption_h = 0;
+};
+Bands LayoutBands(const Metrics& m, int width_px, const std::string& title, const std::string& description,
+                  const std::string& caption);
+// the title at the top left, the description beside it, the caption at the bottom.
+void DrawBands(View& page, const Metrics& m, int height_px, const Bands& b);
+
 // what the layers of one view draw from.
 struct Ctx {
   const SceneFrame& frame;

@@ -580,6 +580,33 @@ std::string CaptionText(const SceneFrame& f) {
   return line1 + "\n" + line2;
 }
 
+Bands LayoutBands(const Metrics& m, int width_px, const std::string& title, const std::string& description,
+                  const std::string& caption) {
+  Bands b;
+  b.title = title;
+  b.title_style.size_px = m.title;
+  b.title_style.bold = true;
+  b.title_style.v = VAlign::kCentre;
+  b.description_style.size_px = m.body;
+  b.description_style.colour = kMutedInk;
+  b.description_style.v = VAlign::kCentre;
+  b.caption_style.size_px = m.small;
+  b.caption_style.colour = kMutedInk;
+  b.caption_style.v = VAlign::kCentre;
+  b.description_x = m.pad + TextSize(title, b.title_style).x() + 18 * m.s;
+  b.description = Wrap(description, b.description_style, width_px - b.description_x - m.pad);
+  b.caption = Wrap(caption, b.caption_style, width_px - 2.0 * m.pad);
+  b.title_h = std::max(m.title_h, static_cast<int>(std::lround(TextSize(b.description, b.description_style).y() + 30 * m.s)));
+  b.caption_h = std::max(m.caption_h, static_cast<int>(std::lround(TextSize(b.caption, b.caption_style).y() + 24 * m.s)));
+  return b;
+}
+
+void DrawBands(View& page, const Metrics& m, int height_px, const Bands& b) {
+  page.TextPx(b.title, m.pad, height_px - 0.5 * b.title_h, b.title_style);
+  if (!b.description.empty()) page.TextPx(b.description, b.description_x, height_px - 0.5 * b.title_h, b.description_style);
+  page.TextPx(b.caption, m.pad, 0.5 * b.caption_h, b.caption_style);
+}
+
 }  // namespace parts
 
 using namespace parts;
@@ -677,26 +704,10 @@ bool SceneRenderer::Compose(const SceneFrame& frame, const RenderOptions& option
   std::string note;
 
   // title and caption: wrapped to the width, their bands as tall as their lines.
-  TextStyle title_style;
-  title_style.size_px = m.title;
-  title_style.bold = true;
-  title_style.v = VAlign::kCentre;
-  TextStyle desc_style;
-  desc_style.size_px = m.body;
-  desc_style.colour = kMutedInk;
-  desc_style.v = VAlign::kCentre;
-  TextStyle cap_style;
-  cap_style.size_px = m.small;
-  cap_style.colour = kMutedInk;
-  cap_style.v = VAlign::kCentre;
-  const double name_w = TextSize(s.name, title_style).x(), desc_x = m.pad + name_w + 18 * m.s;
-  const std::string description = Wrap(s.description, desc_style, W - desc_x - m.pad);
-  const std::string caption = Wrap(CaptionText(frame), cap_style, W - 2.0 * m.pad);
+  const Bands bands = LayoutBands(m, W, s.name, s.description, CaptionText(frame));
   const bool captions = L.has(Layer::kCaption);
-  const int title_h =
-      captions ? std::max(m.title_h, static_cast<int>(std::lround(TextSize(description, desc_style).y() + 30 * m.s))) : 0;
-  const int caption_h =
-      captions ? std::max(m.caption_h, static_cast<int>(std::lround(TextSize(caption, cap_style).y() + 24 * m.s))) : 0;
+  const int title_h = captions ? bands.title_h : 0;
+  const int caption_h = captions ? bands.caption_h : 0;
 
   // the side panel: as wide as the legend needs (a quarter of the image at least, up to
   // 36 %), the legend's font smaller when even that is too narrow; left out when the table
@@ -736,11 +747,7 @@ bool SceneRenderer::Compose(const SceneFrame& frame, const RenderOptions& option
   DrawWorld(world, c);
   DrawScaleBar(world, c, kInk);
 
-  if (captions) {
-    page.TextPx(s.name, m.pad, H - 0.5 * title_h, title_style);
-    if (!description.empty()) page.TextPx(description, desc_x, H - 0.5 * title_h, desc_style);
-    page.TextPx(caption, m.pad, 0.5 * caption_h, cap_style);
-  }
+  if (captions) DrawBands(page, m, H, bands);
 
   // the side panel: legend, colour bar, insets.
   std::vector<Inset> insets;
