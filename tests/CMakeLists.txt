@@ -25,6 +25,13 @@ target_compile_definitions(beams_onboard_tests PRIVATE BEAMS_SOURCE_DIR="${PROJE
 target_link_libraries(beams_onboard_tests PRIVATE beams::onboard GTest::gtest_main beams_warnings)
 gtest_discover_tests(beams_onboard_tests DISCOVERY_TIMEOUT 60)
 
+# the repository's own rules (docs/design.md "Layout"): includes point one way, no cycle,
+# nothing points outside the tree.
+add_executable(beams_repository_tests repository_test.cpp)
+target_compile_definitions(beams_repository_tests PRIVATE BEAMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(beams_repository_tests PRIVATE GTest::gtest_main beams_warnings)
+gtest_discover_tests(beams_repository_tests DISCOVERY_TIMEOUT 60)
+
 add_executable(beams_engine_tests
   engine_code_design_test.cpp
   engine_enum_names_test.cpp

@@ -20,6 +20,11 @@ target_include_directories(beams_onboard
   INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
 target_link_libraries(beams_onboard PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:beams_warnings>)
 target_compile_features(beams_onboard PUBLIC cxx_std_20)
+# a sanitizer build's library holds calls into the sanitizers' runtime, so whoever links it
+# (examples/onboard against the installed package, among others) links that runtime too.
+if(BEAMS_SANITIZE)
+  target_link_options(beams_onboard INTERFACE -fsanitize=address,undefined)
+endif()
 
 # the package: `find_package(beams)` gives beams::onboard (docs/design.md "Using the onboard
 # library"); the headers go to <prefix>/include/beams/onboard/.
