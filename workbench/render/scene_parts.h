@@ -84,16 +84,6 @@ void DrawHeatmap(View& v, const Ctx& c);
 // a metric scale bar in the view's lower-right corner.
 void DrawScaleBar(View& v, const Ctx& c, Rgb ink);
 
-struct LegendEntry {
-  enum Kind { kLine, kDashed, kFill, kSquare, kDot } kind;
-  Rgb colour;
-  std::string text;
-};
-// the width the legend needs at a font size: swatch, gap and the widest entry.
-double LegendWidth(const std::vector<LegendEntry>& entries, const Metrics& m, int font_px);
-// the legend from the top `y` down, in c.legend_px; returns the y below it.
-double DrawLegendEntries(View& page, const Ctx& c, const std::vector<LegendEntry>& entries, double x, double y);
-
 // a horizontal colour bar: a bold title, the bar (colour_at(t), t in [0, 1] left to right),
 // ticks (position t, label) under it and a muted note wrapped to its width; returns the y
 // below it.

@@ -351,6 +351,12 @@ void DrawBeacons(View& v, const Ctx& c) {
 
 // ---- side panel ----
 
+struct LegendEntry {
+  enum Kind { kLine, kDashed, kFill, kSquare, kDot } kind;
+  Rgb colour;
+  std::string text;
+};
+
 std::vector<LegendEntry> LegendEntries(const Ctx& c) {
   const LayerSet& L = c.options.layers;
   std::vector<LegendEntry> e;
@@ -379,6 +385,7 @@ std::vector<LegendEntry> LegendEntries(const Ctx& c) {
 // the legend's rows: their height in pixels for a font size.
 double LegendRow(const Ctx& c) { return std::max(22 * c.m.s * c.legend_px / c.m.small, 1.25 * c.legend_px); }
 
+// the width the legend needs at a font size: swatch, gap and the widest entry.
 double LegendWidth(const std::vector<LegendEntry>& entries, const Metrics& m, int font_px) {
   TextStyle ts;
   ts.size_px = font_px;
@@ -387,7 +394,9 @@ double LegendWidth(const std::vector<LegendEntry>& entries, const Metrics& m, in
   return 38 * m.s + w;
 }
 
-double DrawLegendEntries(View& page, const Ctx& c, const std::vector<LegendEntry>& entries, double x, double y) {
+// draws the legend from the top `y` down; returns the y below it.
+double DrawLegend(View& page, const Ctx& c, double x, double y) {
+  const std::vector<LegendEntry> entries = LegendEntries(c);
   if (entries.empty()) return y;
   const double row = LegendRow(c), sw = 28 * c.m.s;
   TextStyle head;
@@ -416,9 +425,6 @@ double DrawLegendEntries(View& page, const Ctx& c, const std::vector<LegendEntry
   }
   return y - 8 * c.m.s;
 }
-
-// the scene's legend from the top `y` down; returns the y below it.
-double DrawLegend(View& page, const Ctx& c, double x, double y) { return DrawLegendEntries(page, c, LegendEntries(c), x, y); }
 
 // the colour bar's summary under it: the map's figures and where its scale comes from.
 std::string ColourBarNote(const Ctx& c) {
