@@ -1,6 +1,7 @@
 #include "engine/simulate.h"
 
 #include <algorithm>
+#include <deque>
 
 #include "engine/onboard/units.h"
 #include "engine/onboard_defs.h"
@@ -127,6 +128,52 @@ void RobotRun::Finish(std::vector<TurnRecord>* done, std::vector<Edge>* edges) {
   for (const Detection& d : detections_) Match(d);
   if (edges) edges->insert(edges->end(), edges_.begin(), edges_.end());
   Release(INT64_MAX, done);
+}
+
+int64_t RunScene(const SceneDef& scene, int64_t turns, const std::function<void(const TurnRecord&)>& on_turn,
+                 const SceneRunHooks& hooks) {
+  const size_t robots = scene.robots.size();
+  std::vector<RobotRun> runs;
+  for (size_t r = 0; r < robots; ++r) runs.emplace_back(scene, static_cast<int>(r));
+  std::vector<std::deque<TurnRecord>> ready(robots);
+  std::vector<TurnRecord> done;
+  std::vector<Edge> edges;
+  int64_t run = turns;  // the turns that come out: all, or those before a stop
+  auto collect = [&](size_t r) {
+    for (TurnRecord& rec : done)
+      if (rec.turn < run) ready[r].push_back(std::move(rec));
+    done.clear();
+    if (static_cast<int>(r) == hooks.edge_robot && hooks.on_edges) hooks.on_edges(edges);
+    edges.clear();
+  };
+  auto drain = [&] {
+    while (true) {
+      for (const auto& q : ready)
+        if (q.empty()) return;
+      for (auto& q : ready) {
+        on_turn(q.front());
+        q.pop_front();
+      }
+    }
+  };
+  auto edges_of = [&](size_t r) { return static_cast<int>(r) == hooks.edge_robot ? &edges : nullptr; };
+  for (int64_t turn = 0; turn < turns; ++turn) {
+    for (size_t r = 0; r < robots; ++r) {
+      runs[r].Step(scene.robots[r].pose, &done, edges_of(r));
+      collect(r);
+    }
+    drain();
+    if (hooks.progress && !hooks.progress(turn + 1, turns) && turn + 1 < turns) {
+      run = turn + 1;
+      break;
+    }
+  }
+  for (size_t r = 0; r < robots; ++r) {
+    runs[r].Finish(&done, edges_of(r));
+    collect(r);
+  }
+  drain();
+  return run;
 }
 
 }  // namespace beams

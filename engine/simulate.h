@@ -6,10 +6,13 @@
 // beacon's second pass in one turn (the robot turning with the turret) are kept apart.
 #pragma once
 
+#include <cstdint>
 #include <deque>
+#include <functional>
 #include <vector>
 
 #include "engine/onboard/decoder.h"
+#include "engine/progress.h"
 #include "engine/scene.h"
 #include "engine/sweep.h"
 
@@ -71,5 +74,18 @@ class RobotRun {
   std::vector<Detection> detections_;
   std::vector<Observation*> matches_;  // scratch of Match
 };
+
+// every robot of the scene at its pose for `turns` turns, all advancing turn by turn (the
+// `beams simulate` and `beams locate` run): each turn's records come out through on_turn in
+// turn order, robots in scene order, a turn once every robot has it; memory does not grow
+// with the number of turns.
+struct SceneRunHooks {
+  int edge_robot = -1;                                      // >= 0: this robot's edges ...
+  std::function<void(const std::vector<Edge>&)> on_edges;   // ... as they become final
+  ProgressFn progress;  // after each turn (turns done, turns); false stops after that turn
+};
+// the number of turns run: `turns`, or fewer when progress stopped the run.
+int64_t RunScene(const SceneDef& scene, int64_t turns, const std::function<void(const TurnRecord&)>& on_turn,
+                 const SceneRunHooks& hooks = {});
 
 }  // namespace beams

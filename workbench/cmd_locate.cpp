@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <deque>
 #include <optional>
 
 #include "engine/number_format.h"
@@ -14,6 +13,7 @@
 #include "engine/onboard/units.h"
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
+#include "workbench/json_documents.h"
 #include "workbench/progress.h"
 
 namespace beams::cli {
@@ -50,20 +50,7 @@ class LocatePrinter {
     const Eigen::Matrix3d& c = e.covariance;
     const ErrorEllipse& el = e.ellipse;
     if (format_ == Format::kJson) {
-      Append(fmt::format("{{\"turn\":{},\"robot\":\"{}\",\"status\":\"{}\",\"message\":\"{}\",", rec.turn, robot.name,
-                         ToString(e.status), e.message));
-      Append(fmt::format("\"estimate\":{{\"x_m\":{},\"y_m\":{},\"heading_deg\":{}}},", Cell(has, e.pose.pos_m.x()),
-                         Cell(has, e.pose.pos_m.y()), Cell(has, RadToDeg(e.pose.heading_rad))));
-      Append(fmt::format("\"truth\":{{\"x_m\":{},\"y_m\":{},\"heading_deg\":{}}},\"error_mm\":{},", Cell(true, t.pos_m.x()),
-                         Cell(true, t.pos_m.y()), Cell(true, RadToDeg(WrapTwoPi(t.heading_rad))), Cell(has, err_mm)));
-      Append(fmt::format("\"covariance\":[[{},{},{}],[{},{},{}],[{},{},{}]],", Cell(has, c(0, 0)), Cell(has, c(0, 1)),
-                         Cell(has, c(0, 2)), Cell(has, c(1, 0)), Cell(has, c(1, 1)), Cell(has, c(1, 2)), Cell(has, c(2, 0)),
-                         Cell(has, c(2, 1)), Cell(has, c(2, 2))));
-      Append(fmt::format("\"ellipse\":{{\"x_m\":{},\"y_m\":{},\"semi_major_mm\":{},\"semi_minor_mm\":{},\"angle_deg\":{},"
-                         "\"k_sigma\":{}}},\"heading_sigma_deg\":{},\"bearings\":{},\"used\":{}}}\n",
-                         Cell(has, el.centre_m.x()), Cell(has, el.centre_m.y()), Cell(has, 1e3 * el.semi_major_m),
-                         Cell(has, 1e3 * el.semi_minor_m), Cell(has, RadToDeg(el.angle_rad)), Cell(has, el.k_sigma),
-                         Cell(has, RadToDeg(e.heading_sigma_rad)), bearings, e.used));
+      Append(LocateJson(scene_, rec, e, bearings) + "\n");
     } else if (format_ == Format::kCsv) {
       Append(fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", rec.turn, robot.name,
                          ToString(e.status), Cell(has, e.pose.pos_m.x()), Cell(has, e.pose.pos_m.y()),
@@ -110,51 +97,22 @@ int RunLocate(const LocateOptions& opt) {
   if (opt.seed) scene.seed = *opt.seed;
   if (scene.robots.empty()) throw InputError(opt.scene_path + ": robots: expected at least one robot, found none");
   const PoseOptions pose_options = PoseOptionsFrom(scene);
-  std::vector<RobotRun> runs;
-  for (size_t r = 0; r < scene.robots.size(); ++r) runs.emplace_back(scene, static_cast<int>(r));
-  std::vector<std::deque<TurnRecord>> ready(scene.robots.size());
-  std::vector<TurnRecord> done;
   LocatePrinter printer(scene, opt.format);
   printer.Header();
-  // turns come out of each robot's run in order; a turn is printed once every robot has it.
-  auto drain = [&] {
-    while (true) {
-      for (const auto& q : ready)
-        if (q.empty()) return;
-      for (auto& q : ready) {
-        const TurnRecord& rec = q.front();
-        const PoseEstimate e = LocateTurn(scene, rec, pose_options);
-        printer.Record(rec, e, static_cast<int>(TurnObservations(scene, rec, 1.0).size()));
-        q.pop_front();
-      }
-    }
-  };
-  // the turns to report: all of them, or those finished before an interrupt.
-  int64_t turns = opt.turns;
-  auto collect = [&](size_t r) {
-    for (TurnRecord& rec : done)
-      if (rec.turn < turns) ready[r].push_back(std::move(rec));
-    done.clear();
-  };
   CatchInterrupt catching;
   Progress progress("beams locate", opt.turns, "turns");
-  for (int64_t turn = 0; turn < opt.turns; ++turn) {
-    if (Interrupted()) {
-      turns = turn;
-      break;
-    }
-    for (size_t r = 0; r < runs.size(); ++r) {
-      runs[r].Step(scene.robots[r].pose, &done);
-      collect(r);
-    }
-    drain();
-    progress.Set(turn + 1);
-  }
-  for (size_t r = 0; r < runs.size(); ++r) {
-    runs[r].Finish(&done);
-    collect(r);
-  }
-  drain();
+  SceneRunHooks hooks;
+  hooks.progress = [&](int64_t done, int64_t) {
+    progress.Set(done);
+    return !Interrupted();
+  };
+  const int64_t turns = RunScene(
+      scene, opt.turns,
+      [&](const TurnRecord& rec) {
+        printer.Record(rec, LocateTurn(scene, rec, pose_options),
+                       static_cast<int>(TurnObservations(scene, rec, 1.0).size()));
+      },
+      hooks);
   printer.Flush();
   if (turns < opt.turns)
     return ReportInterrupted(std::to_string(turns) + " of " + std::to_string(opt.turns) + " turns done, each printed above");
@@ -162,6 +120,30 @@ int RunLocate(const LocateOptions& opt) {
 }
 
 }  // namespace
+
+std::string LocateJson(const SceneDef& scene, const TurnRecord& rec, const PoseEstimate& e, int bearings) {
+  const RobotDef& robot = scene.robots[static_cast<size_t>(rec.robot)];
+  const bool has = e.ok();
+  const Pose2& t = robot.pose;
+  const double err_mm = has ? 1e3 * (e.pose.pos_m - t.pos_m).norm() : NAN;
+  const Eigen::Matrix3d& c = e.covariance;
+  const ErrorEllipse& el = e.ellipse;
+  auto num = [](bool valid, double v) { return valid ? FormatJson(v) : std::string("null"); };
+  return fmt::format("{{\"turn\":{},\"robot\":\"{}\",\"status\":\"{}\",\"message\":\"{}\",", rec.turn, robot.name,
+                     ToString(e.status), e.message) +
+         fmt::format("\"estimate\":{{\"x_m\":{},\"y_m\":{},\"heading_deg\":{}}},", num(has, e.pose.pos_m.x()),
+                     num(has, e.pose.pos_m.y()), num(has, RadToDeg(e.pose.heading_rad))) +
+         fmt::format("\"truth\":{{\"x_m\":{},\"y_m\":{},\"heading_deg\":{}}},\"error_mm\":{},", num(true, t.pos_m.x()),
+                     num(true, t.pos_m.y()), num(true, RadToDeg(WrapTwoPi(t.heading_rad))), num(has, err_mm)) +
+         fmt::format("\"covariance\":[[{},{},{}],[{},{},{}],[{},{},{}]],", num(has, c(0, 0)), num(has, c(0, 1)),
+                     num(has, c(0, 2)), num(has, c(1, 0)), num(has, c(1, 1)), num(has, c(1, 2)), num(has, c(2, 0)),
+                     num(has, c(2, 1)), num(has, c(2, 2))) +
+         fmt::format("\"ellipse\":{{\"x_m\":{},\"y_m\":{},\"semi_major_mm\":{},\"semi_minor_mm\":{},\"angle_deg\":{},"
+                     "\"k_sigma\":{}}},\"heading_sigma_deg\":{},\"bearings\":{},\"used\":{}}}",
+                     num(has, el.centre_m.x()), num(has, el.centre_m.y()), num(has, 1e3 * el.semi_major_m),
+                     num(has, 1e3 * el.semi_minor_m), num(has, RadToDeg(el.angle_rad)), num(has, el.k_sigma),
+                     num(has, RadToDeg(e.heading_sigma_rad)), bearings, e.used);
+}
 
 void RegisterLocate(CLI::App& app) {
   AddCommand(app, "locate", "simulate and decode each turn, then estimate each robot's pose with its covariance and ellipse",

@@ -171,65 +171,35 @@ int RunSimulate(const SimulateOptions& opt) {
     WriteCaptureHeader(capture->stream(), MakeCaptureHeader(scene.sensor, scene.robots[static_cast<size_t>(edge_robot)].name));
   }
 
-  std::vector<RobotRun> runs;
-  for (size_t r = 0; r < scene.robots.size(); ++r) runs.emplace_back(scene, static_cast<int>(r));
   std::vector<std::vector<ErrorStats>> stats(scene.robots.size(), std::vector<ErrorStats>(scene.beacons.size()));
-  std::vector<std::deque<TurnRecord>> ready(scene.robots.size());
-  std::vector<TurnRecord> done;
-  std::vector<Edge> edges;
   Printer printer(scene, opt.format);
   if (!opt.summary) printer.Header();
-
-  // all robots advance turn by turn; a turn is printed once every robot has it.
-  auto drain = [&] {
-    while (true) {
-      for (const auto& q : ready)
-        if (q.empty()) return;
-      for (size_t r = 0; r < ready.size(); ++r) {
-        const TurnRecord& rec = ready[r].front();
-        for (const Observation& o : rec.observations) {
-          ErrorStats& s = stats[r][static_cast<size_t>(o.beacon)];
-          switch (o.status) {
-            case ObservationStatus::kOk: s.Add(o.error_rad); break;
-            case ObservationStatus::kRejected: ++s.rejected; break;
-            case ObservationStatus::kMissed: ++s.missed; break;
-            case ObservationStatus::kWrong: ++s.wrong; break;
-          }
-        }
-        if (!opt.summary) printer.Record(rec);
-        ready[r].pop_front();
+  auto on_turn = [&](const TurnRecord& rec) {
+    for (const Observation& o : rec.observations) {
+      ErrorStats& s = stats[static_cast<size_t>(rec.robot)][static_cast<size_t>(o.beacon)];
+      switch (o.status) {
+        case ObservationStatus::kOk: s.Add(o.error_rad); break;
+        case ObservationStatus::kRejected: ++s.rejected; break;
+        case ObservationStatus::kMissed: ++s.missed; break;
+        case ObservationStatus::kWrong: ++s.wrong; break;
       }
     }
-  };
-  // the turns to report: all of them, or those finished before an interrupt.
-  int64_t turns = opt.turns;
-  auto collect = [&](size_t r) {
-    for (TurnRecord& rec : done)
-      if (rec.turn < turns) ready[r].push_back(std::move(rec));
-    done.clear();
-    if (capture && static_cast<int>(r) == edge_robot)
-      for (const Edge& e : edges) WriteCaptureEdge(capture->stream(), e);
-    edges.clear();
+    if (!opt.summary) printer.Record(rec);
   };
   CatchInterrupt catching;
   Progress progress("beams simulate", opt.turns, "turns");
-  for (int64_t turn = 0; turn < opt.turns; ++turn) {
-    if (Interrupted()) {
-      turns = turn;
-      break;
-    }
-    for (size_t r = 0; r < runs.size(); ++r) {
-      runs[r].Step(scene.robots[r].pose, &done, capture ? &edges : nullptr);
-      collect(r);
-    }
-    drain();
-    progress.Set(turn + 1);
+  SceneRunHooks hooks;
+  if (capture) {
+    hooks.edge_robot = edge_robot;
+    hooks.on_edges = [&](const std::vector<Edge>& edges) {
+      for (const Edge& e : edges) WriteCaptureEdge(capture->stream(), e);
+    };
   }
-  for (size_t r = 0; r < runs.size(); ++r) {
-    runs[r].Finish(&done, capture ? &edges : nullptr);
-    collect(r);
-  }
-  drain();
+  hooks.progress = [&](int64_t done, int64_t) {
+    progress.Set(done);
+    return !Interrupted();
+  };
+  const int64_t turns = RunScene(scene, opt.turns, on_turn, hooks);
   if (opt.summary) printer.Summary(stats);
   printer.Flush();
   if (turns < opt.turns)

@@ -14,6 +14,7 @@
 #include "engine/onboard/units.h"
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
+#include "workbench/json_documents.h"
 #include "workbench/progress.h"
 
 namespace beams::cli {
@@ -164,14 +165,7 @@ int RunTrack(const TrackCliOptions& opt) {
   });
   if (!r.ok) throw InputError(opt.scene_path + ": " + r.message);
   if (opt.format == Format::kJson) {
-    std::string out = fmt::format("{{\"scene\":\"{}\",\"seed\":{},\"duration_s\":{},\"turns_per_robot\":{},\"turns\":[",
-                                  scene.name, scene.seed, JsonNum(r.duration_s), r.turns_per_robot);
-    for (size_t i = 0; i < r.turns.size(); ++i) out += (i ? ",\n" : "\n") + TurnJson(scene, r.turns[i]);
-    out += "],\n\"robots\":[";
-    for (size_t i = 0; i < r.robots.size(); ++i)
-      out += (i ? "," : "") + SummaryJson(scene.robots[static_cast<size_t>(r.robots[i].robot)].name, r.robots[i]);
-    out += "],\n\"summary\":" + SummaryJson("all", r.all) + "}\n";
-    WriteStdout(out);
+    WriteStdout(TrackJson(scene, r));
   } else {
     PrintTable(scene, r, opt.summary);
   }
@@ -180,6 +174,16 @@ int RunTrack(const TrackCliOptions& opt) {
 }
 
 }  // namespace
+
+std::string TrackJson(const SceneDef& scene, const TrackResult& r) {
+  std::string out = fmt::format("{{\"scene\":\"{}\",\"seed\":{},\"duration_s\":{},\"turns_per_robot\":{},\"turns\":[",
+                                scene.name, scene.seed, JsonNum(r.duration_s), r.turns_per_robot);
+  for (size_t i = 0; i < r.turns.size(); ++i) out += (i ? ",\n" : "\n") + TurnJson(scene, r.turns[i]);
+  out += "],\n\"robots\":[";
+  for (size_t i = 0; i < r.robots.size(); ++i)
+    out += (i ? "," : "") + SummaryJson(scene.robots[static_cast<size_t>(r.robots[i].robot)].name, r.robots[i]);
+  return out + "],\n\"summary\":" + SummaryJson("all", r.all) + "}\n";
+}
 
 void RegisterTrack(CLI::App& app) {
   AddCommand(app, "track",

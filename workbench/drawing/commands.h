@@ -6,6 +6,7 @@
 namespace beams::cli {
 
 int RunRender(const RenderCommand& command);
+int RenderPng(const RenderCommand& command, std::string* png);
 int RunTune(const TuneCommand& command);
 
 }  // namespace beams::cli

@@ -54,6 +54,9 @@ struct DrawingModule {
   int abi = 0;
   size_t sizes[3] = {0, 0, 0};
   int (*render)(const RenderCommand&) = nullptr;
+  // `beams render`'s single image as PNG bytes in *png, no file and no message (out_path and
+  // frames_dir unused; the Python module's beams.render).
+  int (*render_png)(const RenderCommand&, std::string* png) = nullptr;
   int (*tune)(const TuneCommand&) = nullptr;
   // a chart to PNG, atomically (render::RenderChartPng).
   bool (*chart_png)(const render::ChartDef&, const std::string& path, int width_px, int height_px,
@@ -61,13 +64,16 @@ struct DrawingModule {
 };
 
 // raised whenever an entry point or one of the structs above changes.
-inline constexpr int kDrawingAbi = 2;
+inline constexpr int kDrawingAbi = 3;
 inline constexpr size_t kDrawingSizes[3] = {sizeof(RenderCommand), sizeof(TuneCommand), sizeof(render::ChartDef)};
 
 // the module, opened on first use: $BEAMS_DRAWING_MODULE if set, else libbeams_draw.so next
 // to the `beams` executable (the build tree), else in its installed place relative to it
 // (../lib/beams/ under the install prefix). Throws RuntimeFailure naming every place tried.
 const DrawingModule& Drawing();
+// a host other than `beams` (the Python module) names the files to try instead of the
+// executable's places, before its first Drawing(); $BEAMS_DRAWING_MODULE still comes first.
+void SetDrawingModuleCandidates(std::vector<std::string> paths);
 
 }  // namespace beams::cli
 

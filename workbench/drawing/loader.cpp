@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "workbench/cli_common.h"
@@ -20,6 +21,12 @@ namespace {
 
 constexpr const char* kModuleFile = "libbeams_draw.so";
 
+// the host's own places (SetDrawingModuleCandidates), empty for `beams`.
+std::vector<std::string>& HostCandidates() {
+  static std::vector<std::string> paths;
+  return paths;
+}
+
 // where to look, in order.
 std::vector<std::string> Candidates() {
   std::vector<std::string> out;
@@ -27,6 +34,7 @@ std::vector<std::string> Candidates() {
     out.push_back(env);
     return out;
   }
+  if (!HostCandidates().empty()) return HostCandidates();
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec) return out;
@@ -63,6 +71,8 @@ const DrawingModule& Open() {
 }
 
 }  // namespace
+
+void SetDrawingModuleCandidates(std::vector<std::string> paths) { HostCandidates() = std::move(paths); }
 
 const DrawingModule& Drawing() {
   static const DrawingModule& module = Open();

@@ -9,6 +9,7 @@ const beams::cli::DrawingModule kModule = [] {
   m.abi = beams::cli::kDrawingAbi;
   for (size_t k = 0; k < 3; ++k) m.sizes[k] = beams::cli::kDrawingSizes[k];
   m.render = &beams::cli::RunRender;
+  m.render_png = &beams::cli::RenderPng;
   m.tune = &beams::cli::RunTune;
   m.chart_png = &beams::render::RenderChartPng;
   return m;

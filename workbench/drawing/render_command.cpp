@@ -84,47 +84,73 @@ int RenderFrames(const RenderCommand& opt, const SceneDef& scene, const render::
   return kExitOk;
 }
 
-}  // namespace
-
-int RunRender(const RenderCommand& opt) {
-  SceneDef scene = LoadSceneOrThrow(opt.scene_path);
-  if (opt.seed) scene.seed = *opt.seed;
+// a command's scene with everything drawing it needs, checked.
+struct Prepared {
+  SceneDef scene;
   render::RenderOptions ro;
+  render::FrameOptions fo;
+  std::shared_ptr<const TrackResult> track;  // robots on trajectories: the run, tracked once
+};
+
+Prepared Prepare(const RenderCommand& opt) {
+  Prepared p;
+  p.scene = LoadSceneOrThrow(opt.scene_path);
+  if (opt.seed) p.scene.seed = *opt.seed;
+  render::RenderOptions& ro = p.ro;
   std::string why;
-  if (!render::RenderOptionsFrom(scene, &ro, &why)) throw InputError(opt.scene_path + ": render.layers: " + why);
+  if (!render::RenderOptionsFrom(p.scene, &ro, &why)) throw InputError(opt.scene_path + ": render.layers: " + why);
   if (!opt.size.empty()) ParseSize(opt.size, &ro.width_px, &ro.height_px);
   if (!opt.heatmap_range.empty()) ro.heatmap_range = ParseHeatmapRange(opt.heatmap_range);
   ro.transparent = opt.transparent;
   if (!opt.layers.empty() && !render::ParseLayers(opt.layers, ro.layers, &ro.layers, &why))
     throw InputError("--layers: " + why);
   if (!ro.Validate(&why)) throw InputError((opt.size.empty() ? opt.scene_path + ": render." : std::string("--")) + why);
-  render::FrameOptions fo = render::FrameOptionsFrom(scene);
-  if (opt.turns) fo.turns = *opt.turns;
-  fo.precision_map = ro.layers.has(render::Layer::kHeatmap);
-  fo.estimates = ro.layers.has(render::Layer::kEllipses);
-  if (!fo.Validate(&why)) throw InputError("--" + why);
-  // robots on trajectories: the run is tracked once, each image shows one instant.
+  p.fo = render::FrameOptionsFrom(p.scene);
+  if (opt.turns) p.fo.turns = *opt.turns;
+  p.fo.precision_map = ro.layers.has(render::Layer::kHeatmap);
+  p.fo.estimates = ro.layers.has(render::Layer::kEllipses);
+  if (!p.fo.Validate(&why)) throw InputError("--" + why);
   bool moving = false;
-  for (const RobotDef& r : scene.robots) moving = moving || !r.trajectory.empty();
-  const std::shared_ptr<const TrackResult> track = moving ? render::TrackForImages(scene) : nullptr;
-  if (!opt.frames_dir.empty()) return RenderFrames(opt, scene, ro, fo, track);
+  for (const RobotDef& r : p.scene.robots) moving = moving || !r.trajectory.empty();
+  if (moving) p.track = render::TrackForImages(p.scene);
+  return p;
+}
+
+// the single image (at --time, else the end of the run) as PNG.
+std::string DrawPng(const RenderCommand& opt, const Prepared& p, render::RgbaImage* image, render::RenderStats* stats) {
+  const double t = opt.time_s ? *opt.time_s : (p.track ? p.track->duration_s : 0.0);
+  render::SceneFrame frame = render::BuildSceneFrame(p.track ? render::SceneAtInstant(p.scene, t) : p.scene, p.fo);
+  frame.motion = render::MotionOverlay{p.track, t};
+  render::SceneRenderer renderer;
+  std::string why;
+  if (!renderer.Render(frame, p.ro, image, &why, stats)) throw RuntimeFailure("render: " + why);
+  return render::EncodePng(*image);
+}
+
+}  // namespace
+
+int RunRender(const RenderCommand& opt) {
+  const Prepared p = Prepare(opt);
+  if (!opt.frames_dir.empty()) return RenderFrames(opt, p.scene, p.ro, p.fo, p.track);
   if (opt.out_path.empty()) throw InputError("render: expected -o FILE.png or --frames DIR, found neither");
   // the output folder is checked before any work.
   AtomicFile out(opt.out_path);
-
-  const double t = opt.time_s ? *opt.time_s : (track ? track->duration_s : 0.0);
-  render::SceneFrame frame = render::BuildSceneFrame(track ? render::SceneAtInstant(scene, t) : scene, fo);
-  frame.motion = render::MotionOverlay{track, t};
-  render::SceneRenderer renderer;
   render::RgbaImage image;
   render::RenderStats stats;
-  if (!renderer.Render(frame, ro, &image, &why, &stats)) throw RuntimeFailure("render: " + why);
+  const std::string png = DrawPng(opt, p, &image, &stats);
   if (!stats.layout_note.empty()) std::fprintf(stderr, "beams render: %s\n", stats.layout_note.c_str());
-  const std::string png = render::EncodePng(image);
   out.stream().write(png.data(), static_cast<std::streamsize>(png.size()));
   out.Commit();
   std::printf("beams render: wrote %s (%dx%d, seed %llu, %d turns)\n", opt.out_path.c_str(), image.width, image.height,
-              static_cast<unsigned long long>(scene.seed), fo.turns);
+              static_cast<unsigned long long>(p.scene.seed), p.fo.turns);
+  return kExitOk;
+}
+
+int RenderPng(const RenderCommand& opt, std::string* png) {
+  const Prepared p = Prepare(opt);
+  render::RgbaImage image;
+  render::RenderStats stats;
+  *png = DrawPng(opt, p, &image, &stats);
   return kExitOk;
 }
 
