@@ -33,3 +33,10 @@ add_test(NAME python.Pytest
 set_tests_properties(python.Pytest PROPERTIES TIMEOUT 300
   ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};BEAMS_EXE=$<TARGET_FILE:beams>;BEAMS_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   ENVIRONMENT_MODIFICATION "DISPLAY=unset:;WAYLAND_DISPLAY=unset:;BEAMS_DRAWING_MODULE=unset:")
+
+# the module installed into a fresh prefix, imported and drawing from there.
+add_test(NAME python.Installed
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 ${Python3_EXECUTABLE} ${BEAMS_PYTHON_INSTALL_DIR})
+set_tests_properties(python.Installed PROPERTIES TIMEOUT 300
+  ENVIRONMENT_MODIFICATION "DISPLAY=unset:;WAYLAND_DISPLAY=unset:;BEAMS_DRAWING_MODULE=unset:;PYTHONPATH=unset:")
