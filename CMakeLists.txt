@@ -72,7 +72,8 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
 find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
 find_library(OSMESA_LIBRARY OSMesa REQUIRED)
 # the Python module (python/, docs/python.md): the system Python with numpy and pybind11;
-# built when they are found unless BEAMS_PYTHON=OFF.
+# built when they are found unless BEAMS_PYTHON=OFF. Not under the sanitizers: an
+# instrumented extension cannot load into an uninstrumented Python.
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the beams module is built for")
 endif()
@@ -80,7 +81,7 @@ find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
 if(Python3_FOUND)
   find_package(pybind11 CONFIG)
 endif()
-if(Python3_FOUND AND pybind11_FOUND)
+if(Python3_FOUND AND pybind11_FOUND AND NOT BEAMS_SANITIZE)
   set(beams_python_default ON)
 else()
   set(beams_python_default OFF)

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -49,7 +50,8 @@ using cli::InputError;
 // a loaded scene file: the description and where it came from (beams.render draws the file).
 struct Scene {
   SceneDef def;
-  std::string path;
+  std::string path;           // as given, for messages
+  std::string absolute_path;  // the file beams.render reads, whatever the working folder
 };
 
 // the scene with `seed` in place of its own.
@@ -204,10 +206,11 @@ py::object Simulate(const Scene& scene, int64_t turns, const std::optional<uint6
   out["bad_durations"] = NumberColumn<int64_t>(rows, [](const SimulateRow& r) { return r.bad_durations; });
   py::array_t<int64_t> hits({static_cast<py::ssize_t>(rows.size()), static_cast<py::ssize_t>(codes)});
   auto h = hits.mutable_unchecked<2>();
-  for (size_t k = 0; k < rows.size(); ++k)
+  for (size_t k = 0; k < rows.size(); ++k) {
+    const std::vector<int>& got = rows[k].code_hits;  // empty when missed
     for (size_t c = 0; c < codes; ++c)
-      h(static_cast<py::ssize_t>(k), static_cast<py::ssize_t>(c)) =
-          c < rows[k].code_hits.size() ? rows[k].code_hits[c] : (rows[k].code_hits.empty() ? -1 : 0);
+      h(static_cast<py::ssize_t>(k), static_cast<py::ssize_t>(c)) = got.empty() ? -1 : (c < got.size() ? got[c] : 0);
+  }
   out["code_hits"] = hits;
   out["reason"] = TextColumn(reasons);
   return out;
@@ -368,7 +371,7 @@ void PngSize(const std::string& png, int* w, int* h) {
 Image Render(const Scene& scene, const py::object& size, const std::optional<uint64_t>& seed, std::optional<int> turns,
              const std::vector<std::string>& layers, bool transparent) {
   cli::RenderCommand command;
-  command.scene_path = scene.path;
+  command.scene_path = scene.absolute_path;
   if (py::isinstance<py::str>(size)) {
     command.size = size.cast<std::string>();
   } else if (!size.is_none()) {
@@ -383,6 +386,9 @@ Image Render(const Scene& scene, const py::object& size, const std::optional<uin
   std::string png;
   {
     py::gil_scoped_release release;
+    // one image at a time: the renderer's GL context is not shared between threads.
+    static std::mutex drawing_one_at_a_time;
+    const std::lock_guard<std::mutex> lock(drawing_one_at_a_time);
     drawing.render_png(command, &png);
   }
   Image image;
@@ -448,6 +454,7 @@ PYBIND11_MODULE(beams, m) {
         Scene s;
         s.def = cli::LoadSceneOrThrow(path);
         s.path = path;
+        s.absolute_path = std::filesystem::absolute(path).lexically_normal().string();
         return s;
       },
       py::arg("path"), "load a scene file (JSON); beams.InputError with the loader's message when it is bad");

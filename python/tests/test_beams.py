@@ -275,6 +275,13 @@ def test_render_equals_beams_render(tmp_path):
     assert image.png == out.read_bytes()
 
 
+def test_render_reads_the_scene_it_loaded_from_any_folder(tmp_path, monkeypatch):
+    monkeypatch.chdir(SOURCE_DIR)
+    s = beams.load_scene("scenes/eurobot.json")
+    monkeypatch.chdir(tmp_path)
+    assert png_size(beams.render(s, (360, 260)).png) == (360, 260)
+
+
 def test_render_bad_size_raises_the_commands_message():
     s = beams.load_scene(scene_path("eurobot.json"))
     with pytest.raises(beams.InputError, match="WIDTHxHEIGHT"):
