@@ -5,6 +5,7 @@
 #include "engine/optics.h"
 #include "engine/statistics.h"
 #include "engine/sweep.h"
+#include "engine/onboard/total.h"
 #include "engine/onboard/units.h"
 
 namespace beams {
@@ -75,6 +76,30 @@ PoseEstimate LocateTurn(const SceneDef& scene, const TurnRecord& turn, const Pos
     if (std::isfinite(v)) o.variance_rad2 = v;
   }
   return EstimatePose(obs, options);
+}
+
+BearingFix FixFromBearings(const std::vector<BearingObservation>& observations) {
+  BearingFix fix;
+  if (observations.size() == 3) {
+    const std::vector<BearingObservation>& o = observations;
+    const TotalResult t = Total({o[0].beacon_m, o[1].beacon_m, o[2].beacon_m}, {o[0].bearing_rad, o[1].bearing_rad, o[2].bearing_rad});
+    fix.method = "total";
+    fix.ok = t.ok();
+    fix.status = ToString(t.status);
+    fix.message = t.message;
+    if (fix.ok) {
+      fix.pose = Pose2{t.pos_m, t.heading_rad};
+      fix.reliability = t.reliability;
+    }
+    return fix;
+  }
+  const PoseEstimate e = EstimatePose(observations);
+  fix.method = "least_squares";
+  fix.ok = e.ok();
+  fix.status = ToString(e.status);
+  fix.message = e.message;
+  if (fix.ok) fix.pose = e.pose;
+  return fix;
 }
 
 }  // namespace beams

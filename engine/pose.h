@@ -6,6 +6,8 @@
 // BearingVariance_rad2), or from the scene.
 #pragma once
 
+#include <cmath>
+#include <string>
 #include <vector>
 
 #include "engine/onboard/least_squares.h"
@@ -32,5 +34,18 @@ PoseEstimate LocateTurn(const SceneDef& scene, const TurnRecord& turn, const Pos
 
 // the pose options a scene asks for (its "positioning" section).
 PoseOptions PoseOptionsFrom(const SceneDef& scene);
+
+// a pose from bearings alone, as `beams triangulate` and the Python module's
+// beams.triangulate give it: ToTal for 3 observations (engine/onboard/total.h, with its
+// reliability), least squares for more (the variances as given).
+struct BearingFix {
+  bool ok = false;
+  const char* method = "";    // "total" or "least_squares"
+  const char* status = "";    // the method's status (ToString of TotalStatus or PoseStatus)
+  std::string message;        // one line for humans
+  Pose2 pose;                 // heading in [0, 2 pi); valid when ok
+  double reliability = NAN;   // ToTal's 1/|D| in m^-2; NaN for least squares or no fix
+};
+BearingFix FixFromBearings(const std::vector<BearingObservation>& observations);
 
 }  // namespace beams

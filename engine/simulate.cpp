@@ -130,6 +130,12 @@ void RobotRun::Finish(std::vector<TurnRecord>* done, std::vector<Edge>* edges) {
   Release(INT64_MAX, done);
 }
 
+std::string ObservationReason(const SceneDef& scene, const Observation& o) {
+  if (o.status == ObservationStatus::kMissed) return o.in_range ? "no window seen" : "out of range";
+  if (o.status == ObservationStatus::kWrong) return "accepted as " + scene.beacons[static_cast<size_t>(o.detection.id)].name;
+  return o.detection.reason;
+}
+
 int64_t RunScene(const SceneDef& scene, int64_t turns, const std::function<void(const TurnRecord&)>& on_turn,
                  const SceneRunHooks& hooks) {
   const size_t robots = scene.robots.size();

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "engine/onboard/decoder.h"
@@ -34,6 +35,10 @@ struct Observation {
   Detection detection;    // valid unless kMissed
   double error_rad = 0;   // Phi_b - true bearing, wrapped to [-pi, pi), when detected
 };
+
+// why an observation is what it is, one line: the decoder's reason when seen, "no window
+// seen" or "out of range" when missed, "accepted as <beacon>" when wrong.
+std::string ObservationReason(const SceneDef& scene, const Observation& o);
 
 struct TurnRecord {
   int turn = 0;

@@ -20,8 +20,6 @@
 #include <vector>
 
 #include "engine/grid.h"
-#include "engine/onboard/least_squares.h"
-#include "engine/onboard/total.h"
 #include "engine/onboard/units.h"
 #include "engine/onboard_defs.h"
 #include "engine/pose.h"
@@ -99,13 +97,6 @@ struct SimulateRow {
   std::string reason;
 };
 
-// the note of cmd_simulate.cpp's "reason" field.
-std::string Reason(const SceneDef& scene, const Observation& o) {
-  if (o.status == ObservationStatus::kMissed) return o.in_range ? "no window seen" : "out of range";
-  if (o.status == ObservationStatus::kWrong) return "accepted as " + scene.beacons[static_cast<size_t>(o.detection.id)].name;
-  return o.detection.reason;
-}
-
 SimulateRow Row(const SceneDef& scene, const TurnRecord& rec, const Observation& o) {
   SimulateRow row;
   row.turn = rec.turn;
@@ -128,7 +119,7 @@ SimulateRow Row(const SceneDef& scene, const TurnRecord& rec, const Observation&
     row.bad_durations = d.bad_durations;
     row.code_hits = d.code_hits;
   }
-  row.reason = Reason(scene, o);
+  row.reason = ObservationReason(scene, o);
   return row;
 }
 
@@ -238,44 +229,28 @@ py::tuple Triangulate(const py::array_t<double, py::array::c_style | py::array::
   if (!(sigma_deg > 0.0) || !std::isfinite(sigma_deg))
     throw py::value_error("sigma_deg: expected a positive bearing sigma in degrees, found " + std::to_string(sigma_deg));
   const py::ssize_t m = single ? 1 : bearings_deg.shape(0);
-  std::vector<Eigen::Vector2d> spots(static_cast<size_t>(n));
-  for (py::ssize_t i = 0; i < n; ++i) spots[static_cast<size_t>(i)] = {beacons.at(i, 0), beacons.at(i, 1)};
+  // the beacons and the sigma are the same for every row; only the bearings change.
+  std::vector<BearingObservation> obs(static_cast<size_t>(n));
+  for (py::ssize_t i = 0; i < n; ++i) {
+    BearingObservation& o = obs[static_cast<size_t>(i)];
+    o.beacon_m = {beacons.at(i, 0), beacons.at(i, 1)};
+    o.variance_rad2 = DegToRad(sigma_deg) * DegToRad(sigma_deg);
+    o.beacon = static_cast<int>(i);
+  }
   const double* bearing = bearings_deg.data();
-  const double variance_rad2 = DegToRad(sigma_deg) * DegToRad(sigma_deg);
   py::array_t<double> poses({m, py::ssize_t{3}});
   double* pose = poses.mutable_data();
   std::vector<std::string> statuses(static_cast<size_t>(m));
   {
     py::gil_scoped_release release;
-    std::vector<BearingObservation> obs(static_cast<size_t>(n));
     for (py::ssize_t row = 0; row < m; ++row) {
-      const double* b = bearing + row * n;
+      for (py::ssize_t i = 0; i < n; ++i) obs[static_cast<size_t>(i)].bearing_rad = DegToRad(bearing[row * n + i]);
+      const BearingFix fix = FixFromBearings(obs);
+      statuses[static_cast<size_t>(row)] = fix.status;
       double* p = pose + row * 3;
-      p[0] = p[1] = p[2] = NAN;
-      if (n == 3) {
-        const TotalResult t = Total({spots[0], spots[1], spots[2]}, {DegToRad(b[0]), DegToRad(b[1]), DegToRad(b[2])});
-        statuses[static_cast<size_t>(row)] = ToString(t.status);
-        if (t.ok()) {
-          p[0] = t.pos_m.x();
-          p[1] = t.pos_m.y();
-          p[2] = RadToDeg(t.heading_rad);
-        }
-        continue;
-      }
-      for (py::ssize_t i = 0; i < n; ++i) {
-        BearingObservation& o = obs[static_cast<size_t>(i)];
-        o.beacon_m = spots[static_cast<size_t>(i)];
-        o.bearing_rad = DegToRad(b[i]);
-        o.variance_rad2 = variance_rad2;
-        o.beacon = static_cast<int>(i);
-      }
-      const PoseEstimate e = EstimatePose(obs);
-      statuses[static_cast<size_t>(row)] = ToString(e.status);
-      if (e.ok()) {
-        p[0] = e.pose.pos_m.x();
-        p[1] = e.pose.pos_m.y();
-        p[2] = RadToDeg(e.pose.heading_rad);
-      }
+      p[0] = fix.ok ? fix.pose.pos_m.x() : NAN;
+      p[1] = fix.ok ? fix.pose.pos_m.y() : NAN;
+      p[2] = fix.ok ? RadToDeg(fix.pose.heading_rad) : NAN;
     }
   }
   py::object status = TextColumn(statuses);

@@ -143,11 +143,7 @@ class Printer {
   void Field(const char* name, bool valid, double v) {
     fmt::format_to(std::back_inserter(buf_), ",\"{}\":{}", name, Cell(valid, v));
   }
-  std::string Reason(const Observation& o) const {
-    if (o.status == ObservationStatus::kMissed) return o.in_range ? "no window seen" : "out of range";
-    if (o.status == ObservationStatus::kWrong) return "accepted as " + scene_.beacons[static_cast<size_t>(o.detection.id)].name;
-    return o.detection.reason;
-  }
+  std::string Reason(const Observation& o) const { return ObservationReason(scene_, o); }
 
   const SceneDef& scene_;
   Format format_;

@@ -9,7 +9,6 @@
 
 #include "engine/number_format.h"
 #include "engine/pose.h"
-#include "engine/onboard/total.h"
 #include "engine/onboard/units.h"
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
@@ -66,34 +65,12 @@ int RunTriangulate(const TriangulateOptions& opt) {
     obs.push_back(o);
   }
 
-  std::string method, status, message;
-  double x = NAN, y = NAN, heading_deg = NAN, reliability = NAN;
-  bool ok = false;
-  if (obs.size() == 3) {
-    method = "total";
-    const TotalResult t = Total({obs[0].beacon_m, obs[1].beacon_m, obs[2].beacon_m},
-                                {obs[0].bearing_rad, obs[1].bearing_rad, obs[2].bearing_rad});
-    ok = t.ok();
-    status = ToString(t.status);
-    message = t.message;
-    if (ok) {
-      x = t.pos_m.x();
-      y = t.pos_m.y();
-      heading_deg = RadToDeg(t.heading_rad);
-      reliability = t.reliability;
-    }
-  } else {
-    method = "least_squares";
-    const PoseEstimate e = EstimatePose(obs);
-    ok = e.ok();
-    status = ToString(e.status);
-    message = e.message;
-    if (ok) {
-      x = e.pose.pos_m.x();
-      y = e.pose.pos_m.y();
-      heading_deg = RadToDeg(e.pose.heading_rad);
-    }
-  }
+  const BearingFix fix = FixFromBearings(obs);
+  const bool ok = fix.ok;
+  const double x = ok ? fix.pose.pos_m.x() : NAN, y = ok ? fix.pose.pos_m.y() : NAN;
+  const double heading_deg = ok ? RadToDeg(fix.pose.heading_rad) : NAN;
+  const double reliability = fix.reliability;
+  const std::string status = fix.status, method = fix.method, message = fix.message;
   std::string out;
   if (opt.format == Format::kJson) {
     out = fmt::format("{{\"x\":{},\"y\":{},\"heading_deg\":{},\"reliability\":{},\"status\":\"{}\",\"method\":\"{}\","

@@ -117,6 +117,16 @@ def test_triangulate_vectorised_rows_equal_row_by_row_calls(beacons):
     assert (status == "ok").sum() >= 48
 
 
+@pytest.mark.parametrize("beacons", [HAND_BEACONS, HAND_BEACONS + [[3.0, 4.0], [1.5, -1.0]]])
+def test_triangulate_equals_beams_triangulate(beacons):
+    bearings = [b + 0.01 * k for k, b in enumerate(bearings_from((1.2, 0.8, 30.0), beacons))]
+    pose, status = beams.triangulate(beacons, bearings)
+    args = [f"--beacon={x!r},{y!r}" for x, y in beacons] + [f"--bearing={b!r}" for b in bearings]
+    fix = json.loads(cli("triangulate", *args, "--format", "json").stdout)
+    assert status == fix["status"] == "ok"
+    assert list(pose) == [fix["x"], fix["y"], fix["heading_deg"]]
+
+
 def test_triangulate_flags_the_circle_through_the_beacons():
     # beacons (0, 0), (2, 0), (0, 2): the circle has its centre at (1, 1); (2, 2) is on it.
     beacons = [[0.0, 0.0], [2.0, 0.0], [0.0, 2.0]]
