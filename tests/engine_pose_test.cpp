@@ -23,6 +23,33 @@ Pose2 MakePose(double x, double y, double heading) {
   return p;
 }
 
+// hand geometry: the robot at (1, 1) heading 0 sees (0, 0), (3, 0), (0, 4) and (3, 4) at
+// -135 deg, atan2(-1, 2), atan2(3, -1) and atan2(3, 2).
+TEST(Pose, FixFromBearingsIsTotalForThreeAndLeastSquaresForMore) {
+  const Eigen::Vector2d spots[4] = {{0, 0}, {3, 0}, {0, 4}, {3, 4}};
+  const double bearings_rad[4] = {DegToRad(-135.0), std::atan2(-1.0, 2.0), std::atan2(3.0, -1.0), std::atan2(3.0, 2.0)};
+  std::vector<BearingObservation> obs;
+  for (int i = 0; i < 4; ++i) obs.push_back({spots[i], bearings_rad[i], 1e-6, i});
+  const std::vector<BearingObservation> three(obs.begin(), obs.begin() + 3);
+  const BearingFix total = FixFromBearings(three);
+  ASSERT_TRUE(total.ok) << total.message;
+  EXPECT_STREQ(total.method, "total");
+  EXPECT_STREQ(total.status, "ok");
+  EXPECT_NEAR((total.pose.pos_m - Eigen::Vector2d(1, 1)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(std::remainder(total.pose.heading_rad, 2 * kPi), 0.0, 1e-12);
+  EXPECT_GT(total.reliability, 0.0);
+  const BearingFix lsq = FixFromBearings(obs);
+  ASSERT_TRUE(lsq.ok) << lsq.message;
+  EXPECT_STREQ(lsq.method, "least_squares");
+  EXPECT_NEAR((lsq.pose.pos_m - Eigen::Vector2d(1, 1)).norm(), 0.0, 1e-9);
+  EXPECT_TRUE(std::isnan(lsq.reliability));
+  // the robot on the circle through the three beacons: no fix, the reason named.
+  const BearingFix none = FixFromBearings({{{0, 0}, DegToRad(-135.0), 1e-6, 0}, {{2, 0}, DegToRad(-90.0), 1e-6, 1},
+                                           {{0, 2}, DegToRad(180.0), 1e-6, 2}});
+  EXPECT_FALSE(none.ok);
+  EXPECT_STREQ(none.status, "on_circle");
+}
+
 TEST(Pose, PredictedObservationsSkipBeaconsOutOfRange) {
   SceneDef s = DefaultScene();
   s.beacons[2].power_w = 1e-4;  // range about 0.22 m

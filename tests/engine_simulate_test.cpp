@@ -39,6 +39,40 @@ TEST(Simulate, EveryTurnComesOutOnceAndInOrder) {
   }
 }
 
+// RunScene against each robot's own run stepped by hand: the same records, turn by turn,
+// robots in scene order; a stop after turn k keeps turns 0..k only.
+TEST(Simulate, RunSceneInterleavesEveryRobotsOwnRun) {
+  SceneDef s = DefaultScene();
+  s.robots.push_back(s.robots[0]);
+  s.robots[1].name = "R2";
+  s.robots[1].pose.pos_m = {2.0, 1.4};
+  std::vector<std::vector<TurnRecord>> alone(2);
+  for (int r = 0; r < 2; ++r) {
+    RobotRun run(s, r);
+    for (int t = 0; t < 9; ++t) run.Step(s.robots[static_cast<size_t>(r)].pose, &alone[static_cast<size_t>(r)]);
+    run.Finish(&alone[static_cast<size_t>(r)]);
+  }
+  std::vector<TurnRecord> together;
+  EXPECT_EQ(RunScene(s, 9, [&](const TurnRecord& rec) { together.push_back(rec); }), 9);
+  ASSERT_EQ(together.size(), 18u);
+  for (size_t k = 0; k < together.size(); ++k) {
+    const TurnRecord& got = together[k];
+    const TurnRecord& want = alone[k % 2][k / 2];
+    EXPECT_EQ(got.robot, static_cast<int>(k % 2));
+    EXPECT_EQ(got.turn, want.turn);
+    ASSERT_EQ(got.observations.size(), want.observations.size());
+    for (size_t b = 0; b < got.observations.size(); ++b) {
+      EXPECT_EQ(got.observations[b].status, want.observations[b].status);
+      EXPECT_EQ(got.observations[b].detection.phi_b_rad, want.observations[b].detection.phi_b_rad);
+    }
+  }
+  SceneRunHooks stop;
+  stop.progress = [](int64_t done, int64_t total) { return done < 4 && total == 9; };
+  std::vector<int> turns;
+  EXPECT_EQ(RunScene(s, 9, [&](const TurnRecord& rec) { turns.push_back(rec.turn); }, stop), 4);
+  EXPECT_EQ(turns, (std::vector<int>{0, 0, 1, 1, 2, 2, 3, 3}));
+}
+
 TEST(Simulate, EveryBeaconIdentifiedWithinTheWorstCaseBound) {
   const SceneDef s = QuietScene();
   const double phi0 = s.sensor.omega_rad_per_s() * s.sensor.bit_s;
