@@ -60,20 +60,10 @@ find_package(GTest REQUIRED)
 if(BEAMS_BENCH)
   find_package(benchmark REQUIRED)
 endif()
-# off-screen rendering (docs/rendering.md): Debian's VTK 9.1 config needs MPI::MPI_C first,
-# and every VTK module in ONE find_package call (a second one replaces VTK_LIBRARIES).
-find_package(PNG REQUIRED)
-find_package(MPI REQUIRED COMPONENTS C)
-find_package(VTK 9.1 REQUIRED COMPONENTS
-  CommonCore CommonDataModel CommonColor FiltersSources FiltersGeneral
-  RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation
-  RenderingContext2D RenderingContextOpenGL2 ChartsCore ViewsContext2D
-  InteractionStyle)
-find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
-find_library(OSMESA_LIBRARY OSMesa REQUIRED)
 # the Python module (python/, docs/python.md): the system Python with numpy and pybind11;
-# built when they are found unless BEAMS_PYTHON=OFF. Not under the sanitizers: an
-# instrumented extension cannot load into an uninstrumented Python.
+# built when they are found unless BEAMS_PYTHON=OFF; found before VTK, whose package may
+# look for a Python of its own. Not under the sanitizers: an instrumented extension cannot
+# load into an uninstrumented Python.
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the beams module is built for")
 endif()
@@ -91,6 +81,17 @@ if(BEAMS_PYTHON AND NOT (Python3_FOUND AND pybind11_FOUND))
   message(FATAL_ERROR "BEAMS_PYTHON: expected Python 3 with numpy (Python3_EXECUTABLE=${Python3_EXECUTABLE}) and "
                       "pybind11's CMake package, found Python3_FOUND=${Python3_FOUND} pybind11_FOUND=${pybind11_FOUND}")
 endif()
+# off-screen rendering (docs/rendering.md): Debian's VTK 9.1 config needs MPI::MPI_C first,
+# and every VTK module in ONE find_package call (a second one replaces VTK_LIBRARIES).
+find_package(PNG REQUIRED)
+find_package(MPI REQUIRED COMPONENTS C)
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  CommonCore CommonDataModel CommonColor FiltersSources FiltersGeneral
+  RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation
+  RenderingContext2D RenderingContextOpenGL2 ChartsCore ViewsContext2D
+  InteractionStyle)
+find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
+find_library(OSMESA_LIBRARY OSMesa REQUIRED)
 
 enable_testing()
 
