@@ -60,6 +60,27 @@ find_package(GTest REQUIRED)
 if(BEAMS_BENCH)
   find_package(benchmark REQUIRED)
 endif()
+# the Python module (python/, docs/python.md): the system Python with numpy and pybind11;
+# built when they are found unless BEAMS_PYTHON=OFF; found before VTK, whose package may
+# look for a Python of its own. Not under the sanitizers: an instrumented extension cannot
+# load into an uninstrumented Python.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the beams module is built for")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
+if(Python3_FOUND)
+  find_package(pybind11 CONFIG)
+endif()
+if(Python3_FOUND AND pybind11_FOUND AND NOT BEAMS_SANITIZE)
+  set(beams_python_default ON)
+else()
+  set(beams_python_default OFF)
+endif()
+option(BEAMS_PYTHON "build the Python module (pybind11 + numpy)" ${beams_python_default})
+if(BEAMS_PYTHON AND NOT (Python3_FOUND AND pybind11_FOUND))
+  message(FATAL_ERROR "BEAMS_PYTHON: expected Python 3 with numpy (Python3_EXECUTABLE=${Python3_EXECUTABLE}) and "
+                      "pybind11's CMake package, found Python3_FOUND=${Python3_FOUND} pybind11_FOUND=${pybind11_FOUND}")
+endif()
 # off-screen rendering (docs/rendering.md): Debian's VTK 9.1 config needs MPI::MPI_C first,
 # and every VTK module in ONE find_package call (a second one replaces VTK_LIBRARIES).
 find_package(PNG REQUIRED)
@@ -77,6 +98,9 @@ enable_testing()
 add_subdirectory(engine)
 add_subdirectory(workbench)
 add_subdirectory(tests)
+if(BEAMS_PYTHON)
+  add_subdirectory(python)
+endif()
 if(BEAMS_BENCH)
   add_subdirectory(bench)
 endif()

@@ -60,6 +60,9 @@ struct DrawingModule {
   void (*render_image)(const RenderCommand&, render::RgbaImage* image) = nullptr;
   // render::RendererVersions: what turns scenes into pixels, one "name version" a line.
   std::string (*renderer_versions)() = nullptr;
+  // `beams render`'s single image as PNG bytes in *png, no file and no message (out_path and
+  // frames_dir unused; the Python module's beams.render).
+  int (*render_png)(const RenderCommand&, std::string* png) = nullptr;
   int (*tune)(const TuneCommand&) = nullptr;
   // a chart to PNG, atomically (render::RenderChartPng).
   bool (*chart_png)(const render::ChartDef&, const std::string& path, int width_px, int height_px,

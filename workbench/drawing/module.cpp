@@ -11,6 +11,7 @@ const beams::cli::DrawingModule kModule = [] {
   m.render = &beams::cli::RunRender;
   m.render_image = &beams::cli::RenderImage;
   m.renderer_versions = &beams::cli::RendererVersionsOrThrow;
+  m.render_png = &beams::cli::RenderPng;
   m.tune = &beams::cli::RunTune;
   m.chart_png = &beams::render::RenderChartPng;
   return m;

@@ -207,6 +207,11 @@ int RunRender(const RenderCommand& opt) {
 
 void RenderImage(const RenderCommand& opt, render::RgbaImage* image) { *image = DrawImage(opt, Prepare(opt)); }
 
+int RenderPng(const RenderCommand& opt, std::string* png) {
+  *png = render::EncodePng(DrawImage(opt, Prepare(opt)));
+  return kExitOk;
+}
+
 std::string RendererVersionsOrThrow() {
   std::string text, why;
   if (!render::RendererVersions(&text, &why)) throw RuntimeFailure("render: " + why);
