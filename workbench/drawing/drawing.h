@@ -77,6 +77,9 @@ inline constexpr size_t kDrawingSizes[3] = {sizeof(RenderCommand), sizeof(TuneCo
 // to the `beams` executable (the build tree), else in its installed place relative to it
 // (../lib/beams/ under the install prefix). Throws RuntimeFailure naming every place tried.
 const DrawingModule& Drawing();
+// a host other than `beams` (the Python module) names the files to try instead of the
+// executable's places, before its first Drawing(); $BEAMS_DRAWING_MODULE still comes first.
+void SetDrawingModuleCandidates(std::vector<std::string> paths);
 
 }  // namespace beams::cli
 
