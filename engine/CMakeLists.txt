@@ -14,6 +14,7 @@ add_library(beams_engine STATIC
   pose.cpp
   precision_map.cpp
   scene.cpp
+  scene_check.cpp
   simulate.cpp
   statistics.cpp
   study.cpp

@@ -37,6 +37,7 @@ add_executable(beams_engine_tests
   engine_pose_test.cpp
   engine_precision_map_test.cpp
   engine_rng_test.cpp
+  engine_scene_check_test.cpp
   engine_scene_test.cpp
   engine_simulate_test.cpp
   engine_statistics_test.cpp
@@ -57,6 +58,7 @@ add_executable(beams_cli_tests
   workbench_interrupt_test.cpp
   workbench_positioning_cli_test.cpp
   workbench_progress_test.cpp
+  workbench_scene_check_cli_test.cpp
   workbench_study_cli_test.cpp
   workbench_track_cli_test.cpp
 )

@@ -14,6 +14,7 @@ add_library(beams_cli STATIC
   cmd_map.cpp
   cmd_optimize.cpp
   cmd_render.cpp
+  cmd_scene.cpp
   cmd_simulate.cpp
   cmd_snapshot.cpp
   cmd_study.cpp

@@ -2,6 +2,7 @@
 
 #include "engine/number_format.h"
 #include "engine/onboard/units.h"
+#include "workbench/progress.h"
 
 #include <signal.h>
 #include <unistd.h>
@@ -14,6 +15,8 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <mutex>
+#include <set>
 
 namespace beams::cli {
 
@@ -163,7 +166,25 @@ int RunReportingErrors(const std::function<int()>& fn) {
 SceneDef LoadSceneOrThrow(const std::string& path) {
   SceneLoadResult r = LoadScene(path);
   if (!r.ok) throw InputError(r.message);
+  WarnAboutScene(r.scene, path);
   return std::move(r.scene);
+}
+
+std::string WarningLine(const std::string& file, const SceneWarning& warning) {
+  return file + ": " + warning.path + ": " + warning.message;
+}
+
+void WarnAboutScene(const SceneDef& scene, const std::string& path) {
+  static std::mutex mutex;
+  static std::set<std::string> warned;
+  if (Quiet()) return;
+  std::error_code ec;
+  const std::filesystem::path canonical = std::filesystem::weakly_canonical(path, ec);
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!warned.insert(ec ? path : canonical.string()).second) return;
+  }
+  for (const SceneWarning& w : CheckScene(scene)) std::fprintf(stderr, "beams: warning: %s\n", WarningLine(path, w).c_str());
 }
 
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {

@@ -13,6 +13,7 @@
 #include <string_view>
 
 #include "engine/scene.h"
+#include "engine/scene_check.h"
 
 namespace beams::cli {
 
@@ -29,8 +30,14 @@ struct RuntimeFailure : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// load a scene or throw InputError with the loader's message.
+// load a scene or throw InputError with the loader's message; its warnings (WarnAboutScene)
+// go to stderr.
 SceneDef LoadSceneOrThrow(const std::string& path);
+// the checks of engine/scene_check.h on stderr, once per file in a process and not with
+// --quiet: "beams: warning: FILE: beacons[2].x_m: ..." (docs/scene-format.md "Checks").
+void WarnAboutScene(const SceneDef& scene, const std::string& path);
+// "FILE: PATH: MESSAGE", the line of one warning.
+std::string WarningLine(const std::string& file, const SceneWarning& warning);
 
 // a file written to "<path>.tmp-<pid>" and renamed to path by Commit(); removed if never
 // committed. Throws InputError when the folder is not writable, RuntimeFailure when a write

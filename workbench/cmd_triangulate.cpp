@@ -2,6 +2,7 @@
 // by ToTal for three bearings (engine/total.h) and by least squares for more (engine/pose.h).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include "engine/onboard/units.h"
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
+#include "workbench/progress.h"
 
 namespace beams::cli {
 
@@ -65,6 +67,14 @@ int RunTriangulate(const TriangulateOptions& opt) {
                          std::to_string(j + 1) + " (" + opt.beacons[i] + ")");
     obs.push_back(o);
   }
+  // bearings given in radians: every one within 2 pi in absolute value.
+  const bool radians = std::all_of(opt.bearings_deg.begin(), opt.bearings_deg.end(), [](double b) { return std::abs(b) <= kTwoPi; });
+  if (radians && !Quiet())
+    std::fprintf(stderr, "beams: warning: --bearing: every bearing is within [-2 pi, 2 pi] (largest %s): these look like "
+                 "radians, and --bearing takes degrees\n",
+                 FormatSignificant(std::abs(*std::max_element(opt.bearings_deg.begin(), opt.bearings_deg.end(),
+                                                               [](double a, double b) { return std::abs(a) < std::abs(b); })))
+                     .c_str());
 
   std::string method, status, message;
   double x = NAN, y = NAN, heading_deg = NAN, reliability = NAN;

@@ -10,6 +10,7 @@ void RegisterDecode(CLI::App& app);
 void RegisterStudy(CLI::App& app);
 void RegisterCodes(CLI::App& app);
 void RegisterRender(CLI::App& app);
+void RegisterScene(CLI::App& app);
 void RegisterSnapshot(CLI::App& app);
 void RegisterTriangulate(CLI::App& app);
 void RegisterLocate(CLI::App& app);

@@ -13,13 +13,14 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "beams 0.1.0");
   // --quiet is accepted before or after the subcommand (fallthrough, set before they exist).
   bool quiet = false;
-  app.add_flag("-q,--quiet", quiet, "no progress on stderr (long commands show it after 2 s)");
+  app.add_flag("-q,--quiet", quiet, "no progress and no warnings on stderr (long commands show progress after 2 s)");
   app.fallthrough();
   RegisterSimulate(app);
   RegisterDecode(app);
   RegisterStudy(app);
   RegisterCodes(app);
   RegisterRender(app);
+  RegisterScene(app);
   RegisterSnapshot(app);
   RegisterTriangulate(app);
   RegisterLocate(app);

@@ -50,6 +50,7 @@ int RunTune(const TuneCommand& opt) {
   tune::Session session;
   std::string why;
   if (!session.Load(opt.scene_path, &why)) throw InputError(why);
+  WarnAboutScene(session.scene(), opt.scene_path);
   tune::ViewOptions vo;
   vo.width_px = opt.width_px;
   vo.height_px = opt.height_px;
