@@ -95,6 +95,7 @@ add_executable(beams_tune_tests
   workbench_tune_scene_patch_test.cpp
   workbench_tune_script_test.cpp
   workbench_tune_session_test.cpp
+  workbench_tune_state_test.cpp
   workbench_watch_test.cpp
 )
 target_compile_definitions(beams_tune_tests PRIVATE BEAMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" BEAMS_EXE="$<TARGET_FILE:beams>")

@@ -4,6 +4,7 @@
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
 #include "workbench/drawing/drawing.h"
+#include "workbench/tune/script.h"
 
 namespace beams::cli {
 
@@ -15,10 +16,10 @@ void RegisterTune(CLI::App& app) {
                cmd->add_flag("--headless", opt->headless, "no window: replay --script through the same interactor");
                cmd->add_option("--script", opt->script_path, "the interactions to replay (docs/workbench.md \"Script\")");
                cmd->add_option("-o,--output", opt->out_dir,
-                               "folder for snapshots, PNGs and the saved scene (default: PNGs here, saves over SCENE)");
+                               "folder for snapshots, PNGs and the saved scene (default: PNGs here, saves over SCENE, or to a copy here if SCENE is a shipped scene)");
                cmd->add_option("--save-as", opt->save_as, "where 's' saves (default: SCENE, or DIR/SCENE with -o)");
-               cmd->add_option("--width", opt->width_px, "window width in pixels")->check(CLI::Range(640, 4096));
-               cmd->add_option("--height", opt->height_px, "window height in pixels")->check(CLI::Range(480, 4096));
+               cmd->add_option("--width", opt->width_px, "window width in pixels")->check(CLI::Range(tune::kMinWindowWidthPx, tune::kMaxTuneWindowPx));
+               cmd->add_option("--height", opt->height_px, "window height in pixels")->check(CLI::Range(tune::kMinWindowHeightPx, tune::kMaxTuneWindowPx));
                return [opt] { return Drawing().tune(*opt); };
              });
 }

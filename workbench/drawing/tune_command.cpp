@@ -36,6 +36,15 @@ tune::Script ReadScript(const std::string& path, const SceneDef& scene) {
   return script;
 }
 
+// a scene of the project's own scenes/ folder (docs and snapshot fixtures): its folder is
+// named scenes and sits next to docs/scene-format.md.
+bool ShippedScene(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path dir = fs::weakly_canonical(fs::path(path), ec).parent_path();
+  return !ec && dir.filename() == "scenes" && fs::is_regular_file(dir.parent_path() / "docs" / "scene-format.md", ec);
+}
+
 // the end of a session: unsaved changes go to the recovery copy.
 void KeepUnsaved(tune::Session& session) {
   if (!session.dirty()) return;
@@ -57,6 +66,8 @@ int RunTune(const TuneCommand& opt) {
   if (!opt.headless && !opt.script_path.empty()) throw InputError("--script replays only with --headless");
   if (opt.headless && opt.script_path.empty()) throw InputError("--headless needs --script FILE (see docs/workbench.md)");
   if (!opt.headless && !tune::HaveDisplay(&why)) throw InputError(why + "; " + kHowHeadless);
+  // an unreachable display is found before any work.
+  if (!opt.headless && !tune::OpenDisplay(&why)) throw InputError(why + "; " + kHowHeadless);
   // where frames and saves go: -o DIR (checked before any work), else next to the scene.
   const std::string dir = opt.out_dir.empty() ? "." : opt.out_dir;
   if (!opt.out_dir.empty()) {
@@ -65,27 +76,41 @@ int RunTune(const TuneCommand& opt) {
     if (!std::filesystem::is_directory(dir)) throw InputError("-o " + dir + ": not a folder that can be created");
   }
   vo.png_dir = dir;
-  if (!opt.save_as.empty()) session.set_save_path(opt.save_as);
-  else if (!opt.out_dir.empty()) session.set_save_path((std::filesystem::path(dir) / std::filesystem::path(opt.scene_path).filename()).string());
+  const std::filesystem::path file = std::filesystem::path(opt.scene_path).filename();
+  std::string copy_note;
+  if (!opt.save_as.empty()) {
+    session.set_save_path(opt.save_as);
+  } else if (!opt.out_dir.empty()) {
+    session.set_save_path((std::filesystem::path(dir) / file).string());
+  } else if (ShippedScene(opt.scene_path)) {
+    // a shipped scene is never saved over: s writes a copy in the current folder.
+    session.set_save_path((std::filesystem::path(".") / (file.stem().string() + "-tuned.json")).string());
+    copy_note = " (a copy: " + opt.scene_path + " is a shipped scene and stays as it is)";
+    session.set_save_note(copy_note);
+  }
 
   tune::Script script;
   if (opt.headless) script = ReadScript(opt.script_path, session.scene());
   tune::TuneView view(&session, vo);
   if (!view.Init(&why)) throw RuntimeFailure("tune: " + why);
-  std::printf("beams tune: %s, %d beacons; saves go to %s; view %.1f px/m (1 px = %.2f mm)\n", session.scene().name.c_str(),
-              static_cast<int>(session.scene().beacons.size()), session.save_path().c_str(), view.px_per_m(),
+  std::printf("beams tune: %s, %d beacons; saves go to %s%s; view %.1f px/m (1 px = %.2f mm)\n", session.scene().name.c_str(),
+              static_cast<int>(session.scene().beacons.size()), session.save_path().c_str(), copy_note.c_str(), view.px_per_m(),
               1e3 / view.px_per_m());
   if (opt.headless) {
-    const tune::ReplayResult r = tune::ReplayScript(view, script, opt.script_path, dir, stdout);
+    // Ctrl-C stops between two lines: the unsaved changes are kept, exit 130.
+    const CatchInterrupt interrupt;
+    tune::ReplayResult r = tune::ReplayScript(view, script, opt.script_path, dir, stdout, [] { return Interrupted(); });
     if (!r.ok) throw RuntimeFailure(r.error);
     KeepUnsaved(session);
-    return kExitOk;
+    return r.interrupted ? ReportInterrupted(std::to_string(r.lines_done) + " script lines done") : kExitOk;
   }
   view.on_message = [](const std::string& m) { std::printf("beams tune: %s\n", m.c_str()); };
-  const bool shown = tune::RunWindow(view, "beams tune - " + session.scene().name, &why);
+  std::fflush(stdout);
+  if (!copy_note.empty()) view.Say("saves go to " + session.save_path() + copy_note);
+  const tune::WindowEnd end = tune::RunWindow(view, "beams tune - " + session.scene().name, &why);
   KeepUnsaved(session);
-  if (!shown) throw InputError(why + "; " + kHowHeadless);
-  return kExitOk;
+  if (end == tune::WindowEnd::kFailed) throw InputError(why + "; " + kHowHeadless);
+  return end == tune::WindowEnd::kInterrupted ? ReportInterrupted("the window was closed") : kExitOk;
 }
 
 }  // namespace beams::cli

@@ -621,6 +621,8 @@ std::string CaptionText(const SceneFrame& f) {
 
 }  // namespace
 
+std::string WrapText(const std::string& text, const TextStyle& style, double width_px) { return Wrap(text, style, width_px); }
+
 bool HeatmapRange::Validate(std::string* why) const {
   if (!set || (std::isfinite(min_mm) && std::isfinite(max_mm) && min_mm >= 0.0 && max_mm > min_mm)) return true;
   if (why) *why = "heatmap range: expected MIN_MM,MAX_MM with 0 <= MIN_MM < MAX_MM, found " + Fmt("%g", min_mm) + "," + Fmt("%g", max_mm);

@@ -41,6 +41,11 @@ struct HeatScale {
 };
 HeatScale ChooseHeatScale(const PrecisionMap& map, const HeatmapRange& range);
 
+struct TextStyle;  // workbench/render/draw.h
+// `text` in lines no wider than `width_px` (the captions' wrapping: between fields "   ",
+// else between words; line breaks kept).
+std::string WrapText(const std::string& text, const TextStyle& style, double width_px);
+
 struct RenderOptions {
   int width_px = 1600;
   int height_px = 1100;

@@ -33,7 +33,11 @@ RobotHud RobotNumbers(const SceneDef& s, const render::RobotFrame& rf) {
 std::string Hud::ErrorLine() const {
   if (!has_map) return "no precision map";
   const PrecisionSummary& s = summary;
-  return "worst " + Mm(s.max_mm) + " mm   95 % " + Mm(s.p95_mm) + " mm   mean " + Mm(s.mean_mm) + " mm";
+  std::string worst = "worst " + Mm(s.max_mm) + " mm";
+  if (no_fix_cells > 0)
+    worst += " + no fix in " + std::to_string(no_fix_cells) + " cells (" + std::to_string(no_fix_collision_cells) +
+             " where codes collide)";
+  return worst + "   95 % " + Mm(s.p95_mm) + " mm   mean " + Mm(s.mean_mm) + " mm";
 }
 
 std::string Hud::RobotLine(const SceneDef& scene, size_t robot) const {
@@ -75,6 +79,12 @@ const render::SceneFrame& FrameCache::Update(const SceneDef& scene, unsigned tou
   hud_.coarse = map_coarse_;
   hud_.cell_mm = frame_.map.cell_m * 1e3;
   hud_.summary = frame_.map.summary;
+  hud_.no_fix_cells = hud_.no_fix_collision_cells = 0;
+  for (uint8_t f : frame_.map.flags) {
+    if (!(f & (kCellTooFewBeacons | kCellSingular))) continue;
+    ++hud_.no_fix_cells;
+    if ((f & kCellTooFewBeacons) && (f & kCellCollision)) ++hud_.no_fix_collision_cells;
+  }
   hud_.robots.clear();
   for (const render::RobotFrame& rf : frame_.robots) hud_.robots.push_back(RobotNumbers(frame_.scene, rf));
   return frame_;

@@ -34,9 +34,12 @@ struct Hud {
   bool coarse = false;       // the map is the coarse one (a drag is going on)
   double cell_mm = 0.0;
   PrecisionSummary summary;  // worst = max_mm, 95 % = p95_mm, mean = mean_mm
+  int no_fix_cells = 0;            // cells without a fix (fewer than 3 usable beacons, singular)
+  int no_fix_collision_cells = 0;  // of those, the cells where two beacons' windows merge
   std::vector<RobotHud> robots;
 
-  // "worst 12.3 mm  95 % 5.12 mm  mean 2.31 mm", the HUD's first line.
+  // "worst 12.3 mm  95 % 5.12 mm  mean 2.31 mm", the HUD's first line; with cells that
+  // have no fix, "worst 12.3 mm + no fix in 412 cells (300 where codes collide)  ...".
   std::string ErrorLine() const;
   // one line per robot: "R1 sees 3/3 beacons, no collision".
   std::string RobotLine(const SceneDef& scene, size_t robot) const;

@@ -66,11 +66,23 @@ std::string PxText(const Eigen::Vector2i& a, const Eigen::Vector2i& b) {
 
 }  // namespace
 
-std::string HudLine(const SceneDef& scene, const Hud& hud) {
+std::string HudLine(TuneView& view) {
+  const SceneDef& scene = view.session().scene();
+  const Hud& hud = view.hud();
   const PrecisionSummary& s = hud.summary;
+  const BeaconDef& b = scene.beacons[static_cast<size_t>(view.session().selected())];
   std::string line = "hud: worst_mm=" + FormatSignificant(s.max_mm) + " p95_mm=" + FormatSignificant(s.p95_mm) + " mean_mm=" + FormatSignificant(s.mean_mm) +
                      " grid_mm=" + FormatSignificant(hud.cell_mm) + " coarse=" + (hud.coarse ? "1" : "0") +
-                     " collision_cells=" + std::to_string(s.collision_cells);
+                     " collision_cells=" + std::to_string(s.collision_cells) + " no_fix_cells=" + std::to_string(hud.no_fix_cells) +
+                     " no_fix_collision_cells=" + std::to_string(hud.no_fix_collision_cells) +
+                     " heat_min_mm=" + FormatSignificant(view.heat_min_mm()) + " heat_max_mm=" + FormatSignificant(view.heat_max_mm()) +
+                     " bar_min_mm=" + FormatSignificant(view.bar_min_mm()) + " bar_max_mm=" + FormatSignificant(view.bar_max_mm()) +
+                     " selected=" + b.name + " power_mw=" + FormatSignificant(b.power_w * 1e3) +
+                     " slider_power_mw=" + FormatSignificant(view.SliderValue(SliderKind::kPower)) +
+                     " lens_mm2=" + FormatSignificant(scene.sensor.lens_area_m2 * 1e6) +
+                     " slider_lens_mm2=" + FormatSignificant(view.SliderValue(SliderKind::kLens)) +
+                     " window=" + std::to_string(view.width_px()) + "x" + std::to_string(view.height_px()) +
+                     " widget_offset_px=" + FormatFixed(view.WidgetOffsetPx(), 2);
   for (size_t r = 0; r < hud.robots.size(); ++r) {
     const RobotHud& h = hud.robots[r];
     line += " " + scene.robots[r].name + ".visible=" + std::to_string(h.visible) + "/" + std::to_string(h.beacons) + " " +
@@ -80,12 +92,16 @@ std::string HudLine(const SceneDef& scene, const Hud& hud) {
 }
 
 ReplayResult ReplayScript(TuneView& view, const Script& script, const std::string& source, const std::string& out_dir,
-                          std::FILE* log) {
+                          std::FILE* log, const std::function<bool()>& stop) {
   ReplayResult result;
   Session& session = view.session();
   int line = 0;
   view.on_message = [&](const std::string& m) { std::fprintf(log, "  %s:%d: %s\n", source.c_str(), line, m.c_str()); };
   for (const ScriptCommand& c : script.commands) {
+    if (stop && stop()) {
+      result.interrupted = true;
+      break;
+    }
     line = c.line;
     const SceneDef& s = session.scene();
     std::string note;
@@ -165,6 +181,15 @@ ReplayResult ReplayScript(TuneView& view, const Script& script, const std::strin
         note = "wrote " + path;
         break;
       }
+      case ScriptOp::kResize: {
+        std::string why;
+        if (!view.Resize(static_cast<int>(c.x), static_cast<int>(c.y), &why)) {
+          result.ok = false;
+          result.error = source + ":" + std::to_string(c.line) + ": " + c.text + ": " + why;
+          return result;
+        }
+        break;
+      }
       case ScriptOp::kHud: break;
       case ScriptOp::kClose: result.closed = true; break;
     }
@@ -176,8 +201,9 @@ ReplayResult ReplayScript(TuneView& view, const Script& script, const std::strin
     std::fprintf(log, "%s:%d: %s%s\n", source.c_str(), c.line, c.text.c_str(), note.empty() ? "" : (": " + note).c_str());
     if (c.op == ScriptOp::kHud) {
       view.Refresh();
-      std::fprintf(log, "%s\n", HudLine(session.scene(), view.hud()).c_str());
+      std::fprintf(log, "%s\n", HudLine(view).c_str());
     }
+    ++result.lines_done;
     if (result.closed || view.close_requested()) {
       result.closed = true;
       break;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdio>
+#include <functional>
 #include <string>
 
 #include "workbench/tune/script.h"
@@ -14,18 +15,24 @@
 namespace beams::tune {
 
 // the HUD as one line of key=value pairs (what `hud` prints; tests read it):
-// "hud: worst_mm=12.3456 p95_mm=5.12 mean_mm=2.3 grid_mm=10 coarse=0 R1.visible=3/3 R1.collisions=0".
-std::string HudLine(const SceneDef& scene, const Hud& hud);
+// "hud: worst_mm=12.3456 p95_mm=5.12 mean_mm=2.3 grid_mm=10 coarse=0 ... R1.visible=3/3 R1.collisions=0":
+// besides the map's numbers, the cells without a fix, the session's colour scale and the
+// colour bar drawn, the selected beacon's power and lens area as the HUD and the sliders
+// show them, the window size and how far the widgets are from the layout.
+std::string HudLine(TuneView& view);
 
 struct ReplayResult {
   bool ok = true;
-  bool closed = false;  // the script closed the view (close, q, Esc)
+  bool closed = false;       // the script closed the view (close, q, Esc)
+  bool interrupted = false;  // `stop` said so before the script's end
+  int lines_done = 0;        // commands carried out
   std::string error;    // "SCRIPT:LINE: ..." when a line could not be carried out
 };
 
 // replay a parsed and resolved script (ResolveScript) through the view; a line per command
-// goes to `log`; snapshots are written into `out_dir`.
+// goes to `log`; snapshots are written into `out_dir`. `stop` (if set) is asked before each
+// command: true ends the replay there (an interrupt).
 ReplayResult ReplayScript(TuneView& view, const Script& script, const std::string& source, const std::string& out_dir,
-                          std::FILE* log);
+                          std::FILE* log, const std::function<bool()>& stop = {});
 
 }  // namespace beams::tune

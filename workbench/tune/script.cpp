@@ -90,7 +90,7 @@ bool PlainPngName(std::string_view name) {
 constexpr const char* kUsage =
     "expected one of: drag beacon B to X Y | drag robot R to X Y | rotate robot R to DEG | "
     "drag from PX PY to PX PY | click PX PY | slider power|code|lens to V | set beacon B power_mw V | "
-    "set beacon B code K | set sensor lens_area_mm2 V | key NAME | optimize | snapshot FILE.png | hud | close";
+    "set beacon B code K | set sensor lens_area_mm2 V | key NAME | optimize | snapshot FILE.png | resize W H | hud | close";
 
 // one non-empty line into *cmd, or *why.
 bool ParseLine(const std::vector<std::string_view>& t, ScriptCommand* cmd, std::string* why) {
@@ -131,6 +131,11 @@ bool ParseLine(const std::vector<std::string_view>& t, ScriptCommand* cmd, std::
   if (verb == "click") {
     cmd->op = ScriptOp::kClick;
     return want(3) && Number(t[1], 0, kMaxPx, "PX", &cmd->x, why) && Number(t[2], 0, kMaxPx, "PY", &cmd->y, why);
+  }
+  if (verb == "resize") {
+    cmd->op = ScriptOp::kResize;
+    return want(3) && Number(t[1], kMinWindowWidthPx, kMaxTuneWindowPx, "a window width in pixels", &cmd->x, why) &&
+           Number(t[2], kMinWindowHeightPx, kMaxTuneWindowPx, "a window height in pixels", &cmd->y, why);
   }
   if (verb == "slider") {
     cmd->op = ScriptOp::kSlider;

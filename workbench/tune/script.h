@@ -41,6 +41,7 @@ enum class ScriptOp {
   kOptimize,     // optimize
   kSnapshot,     // snapshot FILE.png
   kHud,          // hud
+  kResize,       // resize W H (window pixels)
   kClose,        // close
 };
 
@@ -53,7 +54,7 @@ struct ScriptCommand {
   std::string text;       // the line as written (trimmed)
   std::string target;     // beacon or robot as written: "2" (1-based) or a name ("B2")
   int index = -1;         // resolved 0-based beacon or robot (ResolveScript)
-  double x = 0.0;         // metres (drag), degrees (rotate), window pixels (drag from, click)
+  double x = 0.0;         // metres (drag), degrees (rotate), window pixels (drag from, click, resize)
   double y = 0.0;
   double to_x = 0.0;      // drag from: the end, window pixels
   double to_y = 0.0;
@@ -74,6 +75,11 @@ struct Script {
 inline constexpr size_t kMaxScriptBytes = size_t{1} << 20;
 inline constexpr size_t kMaxScriptLineBytes = 4096;
 inline constexpr int kMaxWindowPx = 8192;
+// the smallest window `beams tune` accepts: the table, the HUD and the side panel with its
+// three sliders all fit (docs/workbench.md "Window size"); smaller is refused.
+inline constexpr int kMinWindowWidthPx = 800;
+inline constexpr int kMinWindowHeightPx = 560;
+inline constexpr int kMaxTuneWindowPx = 4096;
 
 // read a script; `source` names the file in messages ("run.tune:3: ...").
 Script ParseScript(std::string_view text, std::string_view source);

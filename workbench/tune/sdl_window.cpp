@@ -3,6 +3,7 @@
 #include <SDL2/SDL.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <utility>
@@ -101,27 +102,44 @@ bool HaveDisplay(std::string* why) {
   return false;
 }
 
-bool RunWindow(TuneView& view, const std::string& title, std::string* why) {
+bool OpenDisplay(std::string* why) {
   // no GL anywhere in SDL (frames come from OSMesa), and the signals are ours.
   SDL_SetHint(SDL_HINT_FRAMEBUFFER_ACCELERATION, "0");
   SDL_SetHint(SDL_HINT_NO_SIGNAL_HANDLERS, "1");
+  const char* x = std::getenv("DISPLAY");
+  const char* wl = std::getenv("WAYLAND_DISPLAY");
+  const bool wayland = wl && *wl;
+  // only the drivers that show a window on a screen; the first that connects wins.
+  if (!std::getenv("SDL_VIDEODRIVER")) SDL_SetHint(SDL_HINT_VIDEODRIVER, wayland ? "wayland,x11" : "x11");
   if (SDL_Init(SDL_INIT_VIDEO) != 0) {
-    *why = std::string("no display found: SDL could not open one (") + SDL_GetError() + ")";
+    *why = std::string("no display: ") + (x && *x ? "DISPLAY=" + std::string(x) : "WAYLAND_DISPLAY=" + std::string(wl ? wl : "")) +
+           " cannot be reached (" + SDL_GetError() + ")";
     return false;
   }
+  const std::string driver = SDL_GetCurrentVideoDriver() ? SDL_GetCurrentVideoDriver() : "";
+  if (driver != "x11" && driver != "wayland") {
+    *why = "no display: SDL found only its \"" + driver + "\" video driver, which shows no window";
+    SDL_Quit();
+    return false;
+  }
+  return true;
+}
+
+WindowEnd RunWindow(TuneView& view, const std::string& title, std::string* why) {
   render::RgbaImage frame;
   bool changed = false;
   if (!view.Frame(&frame, &changed, why)) {
     SDL_Quit();
-    return false;
+    return WindowEnd::kFailed;
   }
   SDL_Window* window = SDL_CreateWindow(title.c_str(), SDL_WINDOWPOS_UNDEFINED, SDL_WINDOWPOS_UNDEFINED, frame.width,
-                                        frame.height, SDL_WINDOW_SHOWN);
+                                        frame.height, SDL_WINDOW_SHOWN | SDL_WINDOW_RESIZABLE);
   if (!window) {
     *why = std::string("no window could be opened: ") + SDL_GetError();
     SDL_Quit();
-    return false;
+    return WindowEnd::kFailed;
   }
+  SDL_SetWindowMinimumSize(window, kMinWindowWidthPx, kMinWindowHeightPx);
   StopSignals signals;
   g_stop.store(false);
   SDL_StartTextInput();
@@ -144,9 +162,18 @@ bool RunWindow(TuneView& view, const std::string& title, std::string* why) {
     // wait for input, briefly while the optimizer works or its answer is animated.
     int got = SDL_WaitEventTimeout(&e, view.busy() ? 10 : 100);
     while (got) {
-      if (e.type == SDL_QUIT) quit = true;
-      else if (e.type == SDL_WINDOWEVENT && e.window.event == SDL_WINDOWEVENT_EXPOSED) expose = true;
-      else Forward(view, e);
+      if (e.type == SDL_QUIT) {
+        quit = true;
+      } else if (e.type == SDL_WINDOWEVENT && e.window.event == SDL_WINDOWEVENT_EXPOSED) {
+        expose = true;
+      } else if (e.type == SDL_WINDOWEVENT && e.window.event == SDL_WINDOWEVENT_SIZE_CHANGED) {
+        // a window manager may still offer less than the minimum: the view keeps its size.
+        std::string refused;
+        const int w = std::max(e.window.data1, kMinWindowWidthPx), h = std::max(e.window.data2, kMinWindowHeightPx);
+        if (view.Resize(w, h, &refused)) expose = true;
+      } else {
+        Forward(view, e);
+      }
       got = SDL_PollEvent(&e);
     }
     view.Tick();
@@ -163,7 +190,8 @@ bool RunWindow(TuneView& view, const std::string& title, std::string* why) {
   SDL_StopTextInput();
   SDL_DestroyWindow(window);
   SDL_Quit();
-  return ok;
+  if (!ok) return WindowEnd::kFailed;
+  return g_stop.load() ? WindowEnd::kInterrupted : WindowEnd::kClosed;
 }
 
 }  // namespace beams::tune

@@ -16,8 +16,19 @@ namespace beams::tune {
 // ("no display found: DISPLAY is not set") otherwise.
 bool HaveDisplay(std::string* why);
 
-// open the window and run until it is closed (window button, q, Esc, Ctrl-C); false and
-// *why when no window could be opened (e.g. the display cannot be reached).
-bool RunWindow(TuneView& view, const std::string& title, std::string* why);
+// connect to the display (SDL's X11 or Wayland driver only, so that an unreachable
+// DISPLAY fails at once instead of falling back to a driver without a screen); false and
+// *why ("no display: ...") otherwise. RunWindow needs it first.
+bool OpenDisplay(std::string* why);
+
+enum class WindowEnd {
+  kClosed,       // the window button, q or Esc
+  kInterrupted,  // Ctrl-C or SIGTERM
+  kFailed,       // no window could be opened, or a frame failed (*why)
+};
+
+// open a resizable window (no smaller than kMinWindowWidthPx x kMinWindowHeightPx: the view
+// is laid out again at every size) and run until it is closed.
+WindowEnd RunWindow(TuneView& view, const std::string& title, std::string* why);
 
 }  // namespace beams::tune

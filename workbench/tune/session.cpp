@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -274,7 +275,7 @@ bool Session::Save(std::string* message) {
   if (!render::WriteBytesAtomically(save_path_, out.text, &why)) return *message = why, false;
   saved_ = scene_;
   saved_text_ = out.text;
-  *message = "saved " + BaseName(save_path_) + (out.kept_layout ? "" : " (" + out.note + ")");
+  *message = "saved " + BaseName(save_path_) + save_note_ + (out.kept_layout ? "" : " (" + out.note + ")");
   return true;
 }
 
@@ -284,15 +285,27 @@ std::string Session::RecoveryPath() const {
   return stem + ".recovery.json";
 }
 
+std::string Session::FallbackRecoveryPath() const {
+  const std::filesystem::path name = std::filesystem::path(RecoveryPath()).filename();
+  return (std::filesystem::path(path_).parent_path() / name).string();
+}
+
 bool Session::WriteRecovery(std::string* message) {
   SaveText out;
   std::string why, note;
-  const std::string path = RecoveryPath();
-  if (!SceneSaveText(saved_text_, saved_, scene_, path, &out, &why)) {
+  const std::string first = RecoveryPath();
+  if (!SceneSaveText(saved_text_, saved_, scene_, first, &out, &why)) {
     out.text = SceneToJson(scene_);
     note = " (written field by field: " + why + ")";
   }
-  if (!render::WriteBytesAtomically(path, out.text, &why)) return *message = "the unsaved changes could not be kept: " + why, false;
+  std::string path = first;
+  if (!render::WriteBytesAtomically(path, out.text, &why)) {
+    const std::string first_why = why;
+    path = FallbackRecoveryPath();
+    if (path == first || !render::WriteBytesAtomically(path, out.text, &why))
+      return *message = "the unsaved changes could not be kept: " + first_why, false;
+  }
+  recovery_written_ = path;
   *message = "unsaved changes kept in " + path + " (load it with beams tune, or move it over " + save_path_ + ")" + note;
   return true;
 }

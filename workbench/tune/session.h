@@ -53,6 +53,8 @@ class Session {
   // where save writes (default: the scene file itself).
   const std::string& save_path() const { return save_path_; }
   void set_save_path(const std::string& path) { save_path_ = path; }
+  // added to the message of every save ("(a copy: the shipped scene is left as it is)").
+  void set_save_note(const std::string& note) { save_note_ = note; }
 
   int selected() const { return selected_; }
   void Select(int beacon);  // clamped to the beacons
@@ -97,9 +99,15 @@ class Session {
   bool Save(std::string* message);
   // "<save path without .json>.recovery.json".
   std::string RecoveryPath() const;
-  // the unsaved scene to RecoveryPath(), atomically: the file patched like Save, or, if
-  // the scene would not load back, every field (SceneToJson) so that nothing is lost.
+  // the same name next to the scene file, where the recovery goes when the save path's
+  // folder cannot be written.
+  std::string FallbackRecoveryPath() const;
+  // the unsaved scene to RecoveryPath() (else FallbackRecoveryPath()), atomically: the file
+  // patched like Save, or, if the scene would not load back, every field (SceneToJson) so
+  // that nothing is lost; *message names the file.
   bool WriteRecovery(std::string* message);
+  // where the last WriteRecovery wrote (empty before).
+  const std::string& recovery_written() const { return recovery_written_; }
 
  private:
   struct Step {
@@ -109,7 +117,7 @@ class Session {
   void Apply(unsigned touched);  // an edit happened
   void Restore(const SceneDef& scene);
 
-  std::string path_, save_path_;
+  std::string path_, save_path_, save_note_, recovery_written_;
   SceneDef loaded_;       // as loaded (reset)
   SceneDef saved_;        // as last written (dirty flag, the text below holds it)
   std::string saved_text_;

@@ -61,10 +61,12 @@ struct SliderSpec {
   double min, max, step;
   const char* format;
 };
+// a slider's range grows to hold a value beyond it (typed, or in the scene: the session's
+// limits are wider), so that it shows the value the HUD prints (%g).
 constexpr SliderSpec kSliders[3] = {
-    {"LED power of the selected beacon (mW)", 5.0, 300.0, 5.0, "%.0f mW"},
+    {"LED power of the selected beacon (mW)", 5.0, 300.0, 5.0, "%g mW"},
     {"code of the selected beacon (C1..Cn)", 1.0, 5.0, 1.0, "C%.0f"},
-    {"lens area (mm\u00b2)", 10.0, 400.0, 5.0, "%.0f mm\u00b2"},
+    {"lens area (mm\u00b2)", 10.0, 400.0, 5.0, "%g mm\u00b2"},
 };
 
 // slider layout (window pixels from the bottom-left corner, inside the side panel).
@@ -124,6 +126,16 @@ void Place(const Handle& h, const Vector2d& d) {
   h.rep->BuildRepresentation();
 }
 
+// the widgets' renderer shows window pixels one to one.
+void AimCamera(vtkRenderer* renderer, int w, int h) {
+  vtkCamera* cam = renderer->GetActiveCamera();
+  cam->ParallelProjectionOn();
+  cam->SetFocalPoint(0.5 * w, 0.5 * h, 0.0);
+  cam->SetPosition(0.5 * w, 0.5 * h, 10.0);
+  cam->SetParallelScale(0.5 * h);
+  cam->SetClippingRange(1.0, 20.0);
+}
+
 double Snap(double v, const SliderSpec& s) { return std::clamp(std::round(v / s.step) * s.step, s.min, s.max); }
 
 double Smooth(double t) { return t * t * (3.0 - 2.0 * t); }
@@ -155,10 +167,12 @@ std::vector<std::pair<std::string, std::string>> HelpLines() {
 }
 
 bool ViewOptions::Validate(std::string* why) const {
-  if (width_px < 640 || height_px < 480 || width_px > 4096 || height_px > 4096) {
+  if (width_px < kMinWindowWidthPx || height_px < kMinWindowHeightPx || width_px > kMaxTuneWindowPx ||
+      height_px > kMaxTuneWindowPx) {
     if (why)
-      *why = "size: expected 640..4096 x 480..4096 pixels, found " + std::to_string(width_px) + "x" +
-             std::to_string(height_px);
+      *why = "size: expected " + std::to_string(kMinWindowWidthPx) + ".." + std::to_string(kMaxTuneWindowPx) + " x " +
+             std::to_string(kMinWindowHeightPx) + ".." + std::to_string(kMaxTuneWindowPx) + " pixels, found " +
+             std::to_string(width_px) + "x" + std::to_string(height_px);
     return false;
   }
   if (animation_steps < 1 || animation_steps > 1000) {
@@ -188,6 +202,8 @@ struct TuneView::Impl {
   int robot = 0;  // the robot the turn keys act on
   double sliders_top = 0.0;  // top of the sliders' area (window pixels from the bottom)
   bool help = false;
+  bool confirm_close = false;  // q pressed once with unsaved changes
+  std::string scale_source;    // where the session's colour scale comes from
   bool composed = false;
   bool layers_changed = false;
 
@@ -254,11 +270,10 @@ Eigen::Vector2d TuneView::HeadingKnobPx(int robot) const {
 Eigen::Vector2d TuneView::SliderKnobPx(SliderKind kind, double value) const {
   // vtkSliderRepresentation2D's geometry: the knob's centre moves between the end caps.
   const int k = static_cast<int>(kind);
-  const SliderSpec& s = kSliders[k];
-  const double max = kind == SliderKind::kCode ? session_->scene().sensor.code_family_size : s.max;
+  const double min = impl_->sliders[k].rep->GetMinimumValue(), max = impl_->sliders[k].rep->GetMaximumValue();
   Vector2d p1, p2;
   impl_->SliderEnds(k, &p1, &p2);
-  const double t = std::clamp((value - s.min) / (max - s.min), 0.0, 1.0);
+  const double t = std::clamp((value - min) / (max - min), 0.0, 1.0);
   const double sx = impl_->W(), length = (p2 - p1).norm();
   const double x = 0.5 * (p1.x() + p2.x()) - 0.5 * length + sx * (kCapLength + 0.5 * kSliderLength) +
                    t * (length - sx * (2.0 * kCapLength + kSliderLength));
@@ -283,26 +298,25 @@ bool TuneView::Init(std::string* why) {
   m.ro.view_min_m = lo;
   m.ro.view_max_m = hi;
 
-  // the first frame's layout gives the table-to-pixel mapping and room for the sliders.
+  // one colour scale for the session: the scene's, else the first map's.
   m.cache.Update(s, session_->TakeTouched(), false);
-  if (!m.renderer.Compose(m.cache.frame(), m.ro, why, &m.stats)) return false;
-  if (m.stats.panel_free_top_px - m.stats.panel_bottom_px < kSlidersPx) {
-    m.ro.layers.set(render::Layer::kLegend, false);
-    if (!m.renderer.Compose(m.cache.frame(), m.ro, why, &m.stats)) return false;
+  if (m.ro.heatmap_range.set) {
+    m.scale_source = "render.heatmap_range_mm";
+  } else {
+    const render::HeatScale h = render::ChooseHeatScale(m.cache.frame().map, {});
+    m.ro.heatmap_range.set = true;
+    m.ro.heatmap_range.min_mm = h.lo_mm;
+    m.ro.heatmap_range.max_mm = h.hi_mm;
+    m.scale_source = "the first map's";
   }
-  m.sliders_top = m.stats.panel_free_top_px;
-  m.composed = true;
+  // the first frame's layout gives the table-to-pixel mapping and room for the sliders.
+  if (!Layout(why)) return false;
   vtkGenericOpenGLRenderWindow* win = m.renderer.window()->window();
 
   m.widgets = vtkSmartPointer<vtkRenderer>::New();
   m.widgets->SetPreserveColorBuffer(1);
   m.widgets->SetViewport(0, 0, 1, 1);
-  vtkCamera* cam = m.widgets->GetActiveCamera();
-  cam->ParallelProjectionOn();
-  cam->SetFocalPoint(0.5 * m.W(), 0.5 * m.H(), 0.0);
-  cam->SetPosition(0.5 * m.W(), 0.5 * m.H(), 10.0);
-  cam->SetParallelScale(0.5 * m.H());
-  cam->SetClippingRange(1.0, 20.0);
+  AimCamera(m.widgets, m.W(), m.H());
   win->AddRenderer(m.widgets);
 
   m.style = vtkSmartPointer<QuietStyle>::New();
@@ -343,11 +357,9 @@ bool TuneView::Init(std::string* why) {
     h.widget->On();
     return h;
   };
-  const double ppm = m.stats.main_px_per_m;
   for (size_t b = 0; b < s.beacons.size(); ++b) m.beacons.push_back(make_handle(13.0, false, kBeaconTolerancePx, kHandle));
-  for (const RobotDef& r : s.robots) {
-    const int r_px = std::max(8, static_cast<int>(std::lround(r.radius_m * ppm)));
-    m.robots.push_back(make_handle(5.0, true, std::min(100, r_px), kRobotHandle));
+  for (size_t r = 0; r < s.robots.size(); ++r) {
+    m.robots.push_back(make_handle(5.0, true, 8, kRobotHandle));
     m.knobs.push_back(make_handle(7.0, false, 10, kRobotHandle));
   }
   for (int k = 0; k < 3; ++k) {
@@ -358,12 +370,8 @@ bool TuneView::Init(std::string* why) {
     sl.rep->SetMaximumValue(k == 1 ? s.sensor.code_family_size : spec.max);
     sl.rep->SetTitleText(spec.title);
     sl.rep->SetLabelFormat(spec.format);
-    Vector2d p1, p2;
-    m.SliderEnds(k, &p1, &p2);
     sl.rep->GetPoint1Coordinate()->SetCoordinateSystemToDisplay();
-    sl.rep->GetPoint1Coordinate()->SetValue(p1.x(), p1.y());
     sl.rep->GetPoint2Coordinate()->SetCoordinateSystemToDisplay();
-    sl.rep->GetPoint2Coordinate()->SetValue(p2.x(), p2.y());
     sl.rep->SetSliderLength(kSliderLength);
     sl.rep->SetSliderWidth(kSliderWidth);
     sl.rep->SetTubeWidth(kTubeWidth);
@@ -387,7 +395,7 @@ bool TuneView::Init(std::string* why) {
       sl.widget->AddObserver(e, m.widget_cb);
     sl.widget->On();
   }
-  SyncWidgets();
+  PlaceWidgets();
   // one frame now: the sliders' tube and caps, which they pick against, come from the
   // render pipeline.
   render::RgbaImage first;
@@ -395,10 +403,124 @@ bool TuneView::Init(std::string* why) {
   return Frame(&first, &changed, why);
 }
 
+bool TuneView::ComposeScene(std::string* why) {
+  Impl& m = *impl_;
+  const render::RenderStats before = m.stats;
+  if (!m.renderer.Compose(m.cache.frame(), m.ro, why, &m.stats)) return false;
+  m.composed = true;
+  m.layers_changed = false;
+  // the layout moved (a new size, the heatmap on or off): the widgets follow at once.
+  const bool moved = before.main_px_per_m != m.stats.main_px_per_m || before.main_x_px != m.stats.main_x_px ||
+                     before.main_y_px != m.stats.main_y_px || before.main_w_px != m.stats.main_w_px ||
+                     before.main_h_px != m.stats.main_h_px || m.sliders_top != m.stats.panel_free_top_px;
+  m.sliders_top = m.stats.panel_free_top_px;
+  // the widgets' renderer back in the window (Compose drops every renderer), so that they
+  // build their shapes against the window's size.
+  if (m.widgets) m.renderer.window()->window()->AddRenderer(m.widgets);
+  if (moved && m.iren) PlaceWidgets();
+  return true;
+}
+
+bool TuneView::Layout(std::string* why) {
+  Impl& m = *impl_;
+  // the legend gives way when the sliders would not fit under it.
+  m.ro.layers.set(render::Layer::kLegend, true);
+  if (!ComposeScene(why)) return false;
+  if (m.stats.panel_free_top_px - m.stats.panel_bottom_px < kSlidersPx) {
+    m.ro.layers.set(render::Layer::kLegend, false);
+    if (!ComposeScene(why)) return false;
+  }
+  if (m.iren) PlaceWidgets();
+  return true;
+}
+
+void TuneView::PlaceWidgets() {
+  Impl& m = *impl_;
+  AimCamera(m.widgets, m.W(), m.H());
+  m.iren->UpdateSize(m.W(), m.H());
+  const SceneDef& s = session_->scene();
+  for (size_t r = 0; r < m.robots.size(); ++r)
+    m.robots[r].rep->SetTolerance(std::clamp(static_cast<int>(std::lround(s.robots[r].radius_m * m.stats.main_px_per_m)), 8, 100));
+  for (int k = 0; k < 3; ++k) {
+    Vector2d p1, p2;
+    m.SliderEnds(k, &p1, &p2);
+    m.sliders[k].rep->GetPoint1Coordinate()->SetValue(p1.x(), p1.y());
+    m.sliders[k].rep->GetPoint2Coordinate()->SetValue(p2.x(), p2.y());
+    // the representation rebuilds on its own changes only, not its coordinates'.
+    m.sliders[k].rep->Modified();
+  }
+  SyncWidgets();
+}
+
+bool TuneView::Resize(int width_px, int height_px, std::string* why) {
+  ViewOptions o = options_;
+  o.width_px = width_px;
+  o.height_px = height_px;
+  if (!o.Validate(why)) return false;
+  options_ = o;
+  Impl& m = *impl_;
+  if (m.ro.width_px == width_px && m.ro.height_px == height_px) return true;
+  m.ro.width_px = width_px;
+  m.ro.height_px = height_px;
+  if (!Layout(why)) return false;
+  stale_ |= kStaleOverlay;
+  Say("window " + std::to_string(width_px) + "x" + std::to_string(height_px) + ": laid out again");
+  return true;
+}
+
+double TuneView::WidgetOffsetPx() const {
+  const Impl& m = *impl_;
+  const SceneDef& s = session_->scene();
+  double worst = 0.0;
+  auto off = [&](const Handle& h, const Vector2d& p_m) {
+    double d[3];
+    h.rep->GetDisplayPosition(d);
+    worst = std::max(worst, (Vector2d(d[0], d[1]) - m.Display(p_m) - Vector2d(0.5, 0.5)).norm());
+  };
+  for (size_t b = 0; b < m.beacons.size(); ++b) off(m.beacons[b], s.beacons[b].pos_m);
+  for (size_t r = 0; r < m.robots.size(); ++r) {
+    const RobotDef& robot = s.robots[r];
+    off(m.robots[r], robot.pose.pos_m);
+    const Vector2d dir(std::cos(robot.pose.heading_rad), std::sin(robot.pose.heading_rad));
+    off(m.knobs[r], robot.pose.pos_m + (robot.radius_m + kKnobGapM) * dir);
+  }
+  for (int k = 0; k < 3; ++k) {
+    Vector2d p1, p2;
+    m.SliderEnds(k, &p1, &p2);
+    const double* a = m.sliders[k].rep->GetPoint1Coordinate()->GetValue();
+    const double* b = m.sliders[k].rep->GetPoint2Coordinate()->GetValue();
+    worst = std::max({worst, (Vector2d(a[0], a[1]) - p1).norm(), (Vector2d(b[0], b[1]) - p2).norm()});
+  }
+  return worst;
+}
+
+int TuneView::width_px() const { return impl_->W(); }
+int TuneView::height_px() const { return impl_->H(); }
+double TuneView::SliderValue(SliderKind kind) const { return impl_->sliders[static_cast<int>(kind)].rep->GetValue(); }
+double TuneView::heat_min_mm() const { return impl_->ro.heatmap_range.min_mm; }
+double TuneView::heat_max_mm() const { return impl_->ro.heatmap_range.max_mm; }
+double TuneView::bar_min_mm() const { return impl_->stats.heat_min_mm; }
+double TuneView::bar_max_mm() const { return impl_->stats.heat_max_mm; }
+
+std::string TuneView::HeatScaleText() const {
+  const render::HeatmapRange& r = impl_->ro.heatmap_range;
+  return "colour scale " + FormatSignificant(r.min_mm) + "-" + FormatSignificant(r.max_mm) + " mm" + (r.log() ? " (log)" : "") +
+         " for the whole session (" + impl_->scale_source + ")";
+}
+
 void TuneView::Say(const std::string& message) {
   message_ = message;
   stale_ |= kStaleOverlay;
   if (on_message) on_message(message);
+}
+
+void TuneView::Save() {
+  std::string msg;
+  if (session_->Save(&msg)) return Say(msg);
+  // the edits stay in the session, and a recovery copy is written where it can be.
+  std::string kept;
+  session_->WriteRecovery(&kept);
+  Say("NOT saved: " + msg + "; " + kept);
 }
 
 void TuneView::SetCode(int beacon, int code_index) {
@@ -430,8 +552,15 @@ void TuneView::SyncWidgets() {
   }
   const BeaconDef& b = s.beacons[static_cast<size_t>(session_->selected())];
   const double values[3] = {b.power_w * 1e3, static_cast<double>(std::max(1, b.code_index)), s.sensor.lens_area_m2 * 1e6};
-  for (int k = 0; k < 3; ++k)
-    if (!(m.drag == Impl::Drag::kSlider && m.drag_index == k)) m.sliders[k].rep->SetValue(values[k]);
+  for (int k = 0; k < 3; ++k) {
+    if (m.drag == Impl::Drag::kSlider && m.drag_index == k) continue;
+    vtkSliderRepresentation2D* rep = m.sliders[k].rep;
+    if (k != 1) {
+      rep->SetMinimumValue(std::min(kSliders[k].min, values[k]));
+      rep->SetMaximumValue(std::max(kSliders[k].max, values[k]));
+    }
+    rep->SetValue(values[k]);
+  }
   m.sliders[0].rep->SetTitleText(("LED power of " + b.name + " (mW)").c_str());
   m.sliders[1].rep->SetTitleText(("code of " + b.name + " (C1..C" + std::to_string(s.sensor.code_family_size) + ")").c_str());
   // the sliders pick against their knob: build it now, not only when a frame is drawn.
@@ -483,9 +612,9 @@ void TuneView::WidgetEvent(vtkObject* caller, unsigned long event) {
       const Vector2d d = target - s.robots[static_cast<size_t>(index)].pose.pos_m;
       if (d.norm() > 1e-6) session_->TurnRobot(index, std::atan2(d.y(), d.x()));
     } else {
-      const SliderSpec& spec = kSliders[index];
-      SliderSpec range = spec;
-      if (index == 1) range.max = s.sensor.code_family_size;
+      SliderSpec range = kSliders[index];
+      range.min = m.sliders[index].rep->GetMinimumValue();
+      range.max = m.sliders[index].rep->GetMaximumValue();
       const double v = Snap(m.sliders[index].rep->GetValue(), range);
       m.sliders[index].rep->SetValue(v);
       const int sel = session_->selected();
@@ -564,9 +693,23 @@ void TuneView::EntryKey(const std::string& sym, char code) {
     }
     const int sel = session_->selected();
     const BeaconDef& b = session_->scene().beacons[static_cast<size_t>(sel)];
-    if (what == Impl::Entry::kPower) Say(b.name + " LED power " + FormatPrintf("%g", session_->SetPower(sel, v * 1e-3) * 1e3) + " mW");
-    else if (what == Impl::Entry::kCode) SetCode(sel, static_cast<int>(std::lround(v)));
-    else Say("lens area " + FormatPrintf("%g", session_->SetLens(v * 1e-6) * 1e6) + " mm2");
+    // a value outside the limits is clamped, and the message says so.
+    auto clamped = [](double typed, double lo, double hi, const char* unit) {
+      return typed < lo || typed > hi ? " (" + FormatPrintf("%g", typed) + " " + unit + " is outside " + FormatPrintf("%g", lo) +
+                                            ".." + FormatPrintf("%g", hi) + " " + unit + ": clamped)"
+                                      : std::string();
+    };
+    if (what == Impl::Entry::kPower) {
+      const double got = session_->SetPower(sel, v * 1e-3) * 1e3;
+      Say(b.name + " LED power " + FormatPrintf("%g", got) + " mW" + clamped(v, kMinPowerW * 1e3, kMaxPowerW * 1e3, "mW"));
+    } else if (what == Impl::Entry::kCode) {
+      const int nc = session_->scene().sensor.code_family_size;
+      SetCode(sel, static_cast<int>(std::lround(v)));
+      if (v < 1 || v > nc) Say(message_ + " (code " + FormatPrintf("%g", v) + " is outside C1..C" + std::to_string(nc) + ": clamped)");
+    } else {
+      const double got = session_->SetLens(v * 1e-6) * 1e6;
+      Say("lens area " + FormatPrintf("%g", got) + " mm2" + clamped(v, kMinLensM2 * 1e6, kMaxLensM2 * 1e6, "mm2"));
+    }
     SyncWidgets();
     stale_ |= kStaleScene;
     return;
@@ -588,9 +731,18 @@ void TuneView::OnKey() {
     return;
   }
   if (sym == "q" || sym == "Escape") {
+    // unsaved changes: the first q asks, the second closes (they are kept in the recovery copy).
+    if (session_->dirty() && !m.confirm_close) {
+      m.confirm_close = true;
+      const std::string where = session_->recovery_written().empty() ? session_->RecoveryPath() : session_->recovery_written();
+      Say("unsaved changes: " + std::string(sym == "q" ? "q" : "Esc") + " again closes (they are kept in " + where +
+          "), s saves");
+      return;
+    }
     close_requested_ = true;
     return;
   }
+  m.confirm_close = false;
   // nothing else while a drag or the optimizer's animation is going on.
   if (m.drag != Impl::Drag::kNone || busy()) return;
   const SceneDef& s = session_->scene();
@@ -634,9 +786,7 @@ void TuneView::OnKey() {
     m.entry_text.clear();
     stale = kStaleOverlay;
   } else if (sym == "s") {
-    std::string msg;
-    session_->Save(&msg);
-    Say(msg);
+    Save();
     stale = kStaleOverlay;
   } else if (sym == "o") {
     StartOptimizer();
@@ -661,7 +811,9 @@ void TuneView::OnKey() {
   } else if (sym == "m") {
     const bool on = !m.ro.layers.has(render::Layer::kHeatmap);
     m.ro.layers.set(render::Layer::kHeatmap, on);
-    m.layers_changed = true;
+    // the table and the panel move: lay out and place every widget now.
+    std::string why;
+    if (!Layout(&why)) m.layers_changed = true;
     Say(on ? "heatmap on" : "heatmap off");
   } else {
     return;
@@ -743,21 +895,25 @@ void TuneView::ComposeOverlay() {
   const Hud& hud = m.cache.hud();
   const double x0 = m.stats.main_x_px + 12, top = m.stats.main_y_px + m.stats.main_h_px - 10;
 
-  // the HUD: the map's numbers, what each robot sees, the selection.
-  std::string text = hud.ErrorLine() + "   " +
-                     (hud.coarse ? "(coarse " + FormatPrintf("%.0f", hud.cell_mm) + " mm grid while dragging)"
-                                 : "(" + FormatPrintf("%.0f", hud.cell_mm) + " mm grid, as beams map)");
+  // the HUD: the map's numbers, its grid and colour scale, what each robot sees, the
+  // selection; wrapped to the table view (left of the help hint).
+  const int text_px = W >= 1000 ? 14 : 12;
+  std::string text = hud.ErrorLine() + "\n" +
+                     (hud.coarse ? "coarse " + FormatPrintf("%.0f", hud.cell_mm) + " mm grid while dragging"
+                                 : FormatPrintf("%.0f", hud.cell_mm) + " mm grid, as beams map") +
+                     (m.ro.layers.has(render::Layer::kHeatmap) ? ";   " + HeatScaleText() : "");
   for (size_t r = 0; r < hud.robots.size(); ++r) text += "\n" + hud.RobotLine(s, r);
   const BeaconDef& b = s.beacons[static_cast<size_t>(session_->selected())];
   text += "\nselected " + b.name + ": " + CodeLabel(b) + ", " +
           FormatPrintf("%g", b.power_w * 1e3) + " mW   lens " + FormatPrintf("%g", s.sensor.lens_area_m2 * 1e6) + " mm\u00b2" +
           (session_->dirty() ? "   * unsaved changes" : "");
   render::TextStyle ts;
-  ts.size_px = 14;
+  ts.size_px = text_px;
   ts.v = render::VAlign::kTop;
   ts.background = kBox;
   ts.background_opacity = 0.88;
-  page.TextPx(text, x0, top, ts);
+  const double hint_w = render::TextSize("h: help", ts).x() + 24.0;
+  page.TextPx(render::WrapText(text, ts, m.stats.main_w_px - 24.0 - hint_w), x0, top, ts);
 
   // the status line: the last message, or the value being typed.
   std::string status = message_;
@@ -767,12 +923,12 @@ void TuneView::ComposeOverlay() {
              ": " + m.entry_text + "_   (Return applies, Esc cancels)";
   }
   render::TextStyle st;
-  st.size_px = 14;
+  st.size_px = text_px;
   st.bold = m.entry != Impl::Entry::kNone;
   st.v = render::VAlign::kBottom;
   st.background = kBox;
   st.background_opacity = status.empty() ? 0.0 : 0.88;
-  if (!status.empty()) page.TextPx(status, x0, m.stats.main_y_px + 10, st);
+  if (!status.empty()) page.TextPx(render::WrapText(status, st, m.stats.main_w_px - 24.0), x0, m.stats.main_y_px + 10, st);
   render::TextStyle hint = st;
   hint.bold = false;
   hint.h = render::HAlign::kRight;
@@ -785,11 +941,12 @@ void TuneView::ComposeOverlay() {
   Vector2d p1, p2;
   m.SliderEnds(0, &p1, &p2);
   render::TextStyle head;
-  head.size_px = 15;
+  head.size_px = text_px + 1;
   head.bold = true;
-  head.v = render::VAlign::kBottom;
   head.v = render::VAlign::kTop;
-  page.TextPx("Tune (drag, or keys: see h)", p1.x() - 8, m.sliders_top - 2, head);
+  const std::string heading = "Tune (drag, or keys: see h)";
+  page.TextPx(render::TextSize(heading, head).x() <= p2.x() - p1.x() + 16 ? heading : "Tune (keys: h)", p1.x() - 8,
+              m.sliders_top - 2, head);
 
   // the help overlay: every key.
   if (m.help) {
@@ -823,11 +980,7 @@ bool TuneView::Frame(render::RgbaImage* image, bool* changed, std::string* why) 
   Impl& m = *impl_;
   *changed = false;
   if (stale_ & kStaleScene) Refresh();
-  if (!m.composed || m.layers_changed) {
-    if (!m.renderer.Compose(m.cache.frame(), m.ro, why, &m.stats)) return false;
-    m.composed = true;
-    m.layers_changed = false;
-  }
+  if ((!m.composed || m.layers_changed) && !ComposeScene(why)) return false;
   ComposeOverlay();
   if (!m.renderer.window()->Render(image, why)) return false;
   // what the window shows has no alpha: frames and snapshots are opaque like it.

@@ -27,7 +27,7 @@ class vtkRenderWindowInteractor;
 namespace beams::tune {
 
 struct ViewOptions {
-  int width_px = 1024;
+  int width_px = 1024;  // kMinWindowWidthPx..kMaxTuneWindowPx (workbench/tune/script.h)
   int height_px = 683;
   std::string png_dir = ".";  // where the PNG key writes
   AnalysisOptions analysis;
@@ -57,6 +57,12 @@ class TuneView {
   // the optimizer is running or its answer is being animated.
   bool busy() const;
 
+  // a new window size (kMinWindowWidthPx x kMinWindowHeightPx at least): the table, the
+  // panel and every widget are laid out again at once. False and *why otherwise.
+  bool Resize(int width_px, int height_px, std::string* why);
+  int width_px() const;
+  int height_px() const;
+
   // the current frame, drawn again when anything visible changed (*changed says so).
   bool Frame(render::RgbaImage* image, bool* changed, std::string* why);
   bool frame_stale() const { return stale_ != kStaleNone; }
@@ -66,6 +72,20 @@ class TuneView {
   Eigen::Vector2d HeadingKnobPx(int robot) const;
   Eigen::Vector2d SliderKnobPx(SliderKind kind, double value) const;
   double px_per_m() const;
+  // how far (pixels) the farthest widget is from where the frame's layout puts it: its
+  // beacon, robot, heading knob or slider track (0 when every widget follows the layout).
+  double WidgetOffsetPx() const;
+  // the value a slider shows (mW, code index, mm2).
+  double SliderValue(SliderKind kind) const;
+  // the heatmap's colour scale, one for the whole session: the scene's
+  // render.heatmap_range_mm, else the scale of the first map.
+  double heat_min_mm() const;
+  double heat_max_mm() const;
+  // the colour bar of the last frame drawn (it shows the scale above).
+  double bar_min_mm() const;
+  double bar_max_mm() const;
+  // "colour scale 0-200 mm for the session (the first map's)".
+  std::string HeatScaleText() const;
 
   // the frame's analysis (HUD numbers) as of the last Frame or Refresh.
   const Hud& hud() const;
@@ -74,6 +94,8 @@ class TuneView {
 
   bool close_requested() const { return close_requested_; }
   const std::string& message() const { return message_; }
+  // a message on the status line (and to on_message).
+  void Say(const std::string& message);
   // every message (saved, undo, optimizer...) is also handed to this, if set.
   std::function<void(const std::string&)> on_message;
 
@@ -83,14 +105,17 @@ class TuneView {
  private:
   struct Impl;
   enum Stale { kStaleNone = 0, kStaleOverlay = 1, kStaleScene = 2 };
-  void Say(const std::string& message);
   void SetCode(int beacon, int code_index);
   void WidgetEvent(vtkObject* caller, unsigned long event);
   void OnKey();
   void EntryKey(const std::string& sym, char code);
   void StartOptimizer();
   void SyncWidgets();
+  bool Layout(std::string* why);
+  bool ComposeScene(std::string* why);
+  void PlaceWidgets();
   void ComposeOverlay();
+  void Save();
 
   Session* session_;
   ViewOptions options_;
