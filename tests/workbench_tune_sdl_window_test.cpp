@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <memory>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -56,6 +57,9 @@ class Child {
     for (auto t = std::chrono::steady_clock::now(); Running() && std::chrono::steady_clock::now() - t < limit;)
       std::this_thread::sleep_for(50ms);
     return Running() ? -1 : exit_code_;
+  }
+  void Signal(int sig) {
+    if (pid_ > 0) ::kill(pid_, sig);
   }
   void Stop() {
     if (pid_ > 0) {
@@ -122,14 +126,33 @@ bool Screenshot(const std::string& display, unsigned long window, render::RgbaIm
   return true;
 }
 
-TEST(TuneWindow, DragSaveAndScreenshotUnderXvfb) {
-  // a free display number, and Xvfb on it.
+// wait until the window shows the frame in `png` (a headless snapshot of the same state):
+// the window has drawn it, however long a loaded machine takes. *cmp says how it differs.
+bool WaitForFrame(const std::string& display, unsigned long window, const std::string& png, render::CompareResult* cmp,
+                  render::RgbaImage* shot, std::chrono::milliseconds limit) {
+  render::RgbaImage expected;
+  std::string why;
+  if (!render::ReadPng(png, &expected, &why)) return false;
+  const render::CompareOptions options;
+  return WaitFor([&] { return Screenshot(display, window, shot) && (*cmp = render::CompareImages(expected, *shot, options)).same; },
+                 limit);
+}
+
+// Xvfb on a free display number; empty when it cannot start.
+std::string StartXvfb(std::unique_ptr<Child>* xvfb) {
   int n = 91;
   while (n < 120 && std::filesystem::exists("/tmp/.X11-unix/X" + std::to_string(n))) ++n;
   const std::string display = ":" + std::to_string(n);
-  Child xvfb("Xvfb " + display + " -screen 0 1280x800x24 -nolisten tcp > /dev/null 2>&1");
-  if (!WaitFor([&] { return std::filesystem::exists("/tmp/.X11-unix/X" + std::to_string(n)); }, 8000ms) || !xvfb.Running())
-    GTEST_SKIP() << "Xvfb could not start on " << display << " (is Debian's xvfb installed?)";
+  *xvfb = std::make_unique<Child>("Xvfb " + display + " -screen 0 1400x900x24 -nolisten tcp > /dev/null 2>&1");
+  if (!WaitFor([&] { return std::filesystem::exists("/tmp/.X11-unix/X" + std::to_string(n)); }, 8000ms) || !(*xvfb)->Running())
+    return "";
+  return display;
+}
+
+TEST(TuneWindow, DragSaveAndScreenshotUnderXvfb) {
+  std::unique_ptr<Child> xvfb;
+  const std::string display = StartXvfb(&xvfb);
+  if (display.empty()) GTEST_SKIP() << "Xvfb could not start (is Debian's xvfb installed?)";
 
   const std::string dir = ScratchDir("tune-window");
   const std::string window_dir = dir + "/window", headless_dir = dir + "/headless";
@@ -138,7 +161,7 @@ TEST(TuneWindow, DragSaveAndScreenshotUnderXvfb) {
     std::filesystem::copy_file(SourcePath("scenes/eurobot.json"), d + "/tune.json");
   }
   // the headless replay gives the mouse path and the frame to expect.
-  std::ofstream(dir + "/run.tune") << "drag beacon 2 to 1.50 2.08\nkey s\nsnapshot frame.png\n";
+  std::ofstream(dir + "/run.tune") << "snapshot start.png\ndrag beacon 2 to 1.50 2.08\nkey s\nsnapshot frame.png\n";
   const CliResult h = RunBeams({"tune", headless_dir + "/tune.json", "--headless", "--script", dir + "/run.tune", "-o", headless_dir},
                                "DISPLAY= WAYLAND_DISPLAY=");
   ASSERT_EQ(h.exit_code, 0) << h.err;
@@ -153,7 +176,11 @@ TEST(TuneWindow, DragSaveAndScreenshotUnderXvfb) {
       Shell(env + "timeout 20 xdotool search --sync --onlyvisible --name 'beams tune' 2>/dev/null | head -n 1");
   ASSERT_FALSE(wid_text.empty()) << "no window appeared; log:\n" << ReadText(dir + "/window.log");
   const unsigned long wid = std::stoul(wid_text);
-  std::this_thread::sleep_for(1000ms);
+  // the first frame is on the screen before the mouse moves.
+  render::CompareResult first;
+  render::RgbaImage first_shot;
+  ASSERT_TRUE(WaitForFrame(display, wid, headless_dir + "/start.png", &first, &first_shot, 20000ms))
+      << first.Describe(render::CompareOptions{}) << ReadText(dir + "/window.log");
 
   // the same press, moves and release as the headless replay, then the save key.
   std::string drag = env + "xdotool mousemove --window " + std::to_string(wid) + " " + std::to_string(x0) + " " +
@@ -197,6 +224,53 @@ TEST(TuneWindow, DragSaveAndScreenshotUnderXvfb) {
   // on any failure the folder stays, with the window's log, for a look.
   if (!HasFailure()) std::filesystem::remove_all(dir);
   else ADD_FAILURE() << "logs, screenshot and scenes left in " << dir;
+}
+
+TEST(TuneWindow, ResizeLaysOutAgainAndCtrlCIsExit130) {
+  std::unique_ptr<Child> xvfb;
+  const std::string display = StartXvfb(&xvfb);
+  if (display.empty()) GTEST_SKIP() << "Xvfb could not start (is Debian's xvfb installed?)";
+  const std::string dir = ScratchDir("tune-window-resize");
+  const std::string window_dir = dir + "/window", headless_dir = dir + "/headless";
+  for (const std::string& d : {window_dir, headless_dir}) {
+    std::filesystem::create_directories(d);
+    std::filesystem::copy_file(SourcePath("scenes/eurobot.json"), d + "/tune.json");
+  }
+  std::ofstream(dir + "/run.tune") << "snapshot start.png\nresize 1100 700\nsnapshot resized.png\nkey +\nsnapshot edited.png\n";
+  const CliResult h = RunBeams({"tune", headless_dir + "/tune.json", "--headless", "--script", dir + "/run.tune", "-o", headless_dir},
+                               "DISPLAY= WAYLAND_DISPLAY=");
+  ASSERT_EQ(h.exit_code, 0) << h.err;
+
+  const std::string env = "DISPLAY=" + display + " ";
+  Child tune("env " + env + Quote(BEAMS_EXE) + " tune " + Quote(window_dir + "/tune.json") + " -o " + Quote(window_dir) + " > " +
+             Quote(dir + "/window.log") + " 2>&1");
+  const std::string wid_text =
+      Shell(env + "timeout 20 xdotool search --sync --onlyvisible --name 'beams tune' 2>/dev/null | head -n 1");
+  ASSERT_FALSE(wid_text.empty()) << "no window appeared; log:\n" << ReadText(dir + "/window.log");
+  const std::string wid = std::to_string(std::stoul(wid_text));
+  render::CompareResult cmp;
+  render::RgbaImage shot;
+  std::string why;
+  ASSERT_TRUE(WaitForFrame(display, std::stoul(wid), headless_dir + "/start.png", &cmp, &shot, 20000ms))
+      << cmp.Describe(render::CompareOptions{});
+
+  // a new size: the window shows the frame the headless `resize` lays out.
+  ASSERT_EQ(std::system((env + "xdotool windowsize " + wid + " 1100 700").c_str()), 0);
+  const bool resized = WaitForFrame(display, std::stoul(wid), headless_dir + "/resized.png", &cmp, &shot, 20000ms);
+  EXPECT_TRUE(resized) << cmp.Describe(render::CompareOptions{}) << " (window " << shot.width << "x" << shot.height << ")";
+  if (!resized) render::WritePng(dir + "/resized-screenshot.png", shot, &why);
+
+  // an edit, on the screen once it is made; then Ctrl-C: exit 130, the edit kept.
+  ASSERT_EQ(std::system((env + "xdotool key --window " + wid + " plus").c_str()), 0);
+  EXPECT_TRUE(WaitForFrame(display, std::stoul(wid), headless_dir + "/edited.png", &cmp, &shot, 20000ms))
+      << cmp.Describe(render::CompareOptions{});
+  tune.Signal(SIGINT);
+  EXPECT_EQ(tune.Wait(20000ms), 130) << ReadText(dir + "/window.log");
+  const std::string recovery = window_dir + "/tune.recovery.json";
+  ASSERT_TRUE(std::filesystem::exists(recovery)) << ReadText(dir + "/window.log");
+  EXPECT_EQ(nlohmann::json::parse(ReadText(recovery))["beacons"][0]["power_mw"].get<double>(), 110.0);
+  if (!HasFailure()) std::filesystem::remove_all(dir);
+  else ADD_FAILURE() << "logs, screenshots and scenes left in " << dir;
 }
 
 }  // namespace
