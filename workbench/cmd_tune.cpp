@@ -4,7 +4,6 @@
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
 #include "workbench/drawing/drawing.h"
-#include "workbench/tune/script.h"
 
 namespace beams::cli {
 
@@ -18,8 +17,8 @@ void RegisterTune(CLI::App& app) {
                cmd->add_option("-o,--output", opt->out_dir,
                                "folder for snapshots, PNGs and the saved scene (default: PNGs here, saves over SCENE, or to a copy here if SCENE is a shipped scene)");
                cmd->add_option("--save-as", opt->save_as, "where 's' saves (default: SCENE, or DIR/SCENE with -o)");
-               cmd->add_option("--width", opt->width_px, "window width in pixels")->check(CLI::Range(tune::kMinWindowWidthPx, tune::kMaxTuneWindowPx));
-               cmd->add_option("--height", opt->height_px, "window height in pixels")->check(CLI::Range(tune::kMinWindowHeightPx, tune::kMaxTuneWindowPx));
+               cmd->add_option("--width", opt->width_px, "window width in pixels")->check(CLI::Range(kTuneMinWidthPx, kTuneMaxPx));
+               cmd->add_option("--height", opt->height_px, "window height in pixels")->check(CLI::Range(kTuneMinHeightPx, kTuneMaxPx));
                return [opt] { return Drawing().tune(*opt); };
              });
 }

@@ -37,6 +37,11 @@ struct RenderCommand {
   std::string compare_path;      // a second scene: both placements and their difference
 };
 
+// the window sizes `beams tune` accepts (the same as workbench/tune/script.h, checked there).
+inline constexpr int kTuneMinWidthPx = 800;
+inline constexpr int kTuneMinHeightPx = 560;
+inline constexpr int kTuneMaxPx = 4096;
+
 // `beams tune` (cmd_tune.cpp).
 struct TuneCommand {
   std::string scene_path;

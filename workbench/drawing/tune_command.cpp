@@ -15,6 +15,10 @@
 
 namespace beams::cli {
 
+static_assert(kTuneMinWidthPx == tune::kMinWindowWidthPx && kTuneMinHeightPx == tune::kMinWindowHeightPx &&
+                  kTuneMaxPx == tune::kMaxTuneWindowPx,
+              "the command line and the view accept the same window sizes");
+
 namespace {
 
 constexpr const char* kHowHeadless =

@@ -162,7 +162,7 @@ std::vector<std::pair<std::string, std::string>> HelpLines() {
       {"r", "reset to the scene as loaded"},
       {"m", "heatmap on / off"},
       {"h, ?, F1", "this help on / off"},
-      {"q / Esc", "close (unsaved changes are kept in a recovery copy)"},
+      {"q / Esc", "close (with unsaved changes: press again; they are kept in a recovery copy)"},
   };
 }
 
