@@ -44,6 +44,7 @@ add_executable(beams_engine_tests
   engine_pose_test.cpp
   engine_precision_map_test.cpp
   engine_rng_test.cpp
+  engine_scene_check_test.cpp
   engine_scene_test.cpp
   engine_simulate_test.cpp
   engine_statistics_test.cpp
@@ -64,6 +65,7 @@ add_executable(beams_cli_tests
   workbench_interrupt_test.cpp
   workbench_positioning_cli_test.cpp
   workbench_progress_test.cpp
+  workbench_scene_check_cli_test.cpp
   workbench_study_cli_test.cpp
   workbench_track_cli_test.cpp
 )
@@ -102,6 +104,7 @@ add_executable(beams_tune_tests
   workbench_tune_scene_patch_test.cpp
   workbench_tune_script_test.cpp
   workbench_tune_session_test.cpp
+  workbench_tune_state_test.cpp
   workbench_watch_test.cpp
 )
 target_compile_definitions(beams_tune_tests PRIVATE BEAMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" BEAMS_EXE="$<TARGET_FILE:beams>")

@@ -39,6 +39,11 @@ struct RenderCommand {
   bool quiet = false;            // no "wrote" line on stdout (a caller that reports itself)
 };
 
+// the window sizes `beams tune` accepts (the same as workbench/tune/script.h, checked there).
+inline constexpr int kTuneMinWidthPx = 800;
+inline constexpr int kTuneMinHeightPx = 560;
+inline constexpr int kTuneMaxPx = 4096;
+
 // `beams tune` (cmd_tune.cpp).
 struct TuneCommand {
   std::string scene_path;

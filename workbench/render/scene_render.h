@@ -44,6 +44,11 @@ HeatScale ChooseHeatScale(const PrecisionMap& map, const HeatmapRange& range);
 // range around all their values, saturating at 4x the largest 95th percentile.
 HeatScale ChooseHeatScale(const std::vector<const PrecisionMap*>& maps, const HeatmapRange& range);
 
+struct TextStyle;  // workbench/render/draw.h
+// `text` in lines no wider than `width_px` (the captions' wrapping: between fields "   ",
+// else between words; line breaks kept).
+std::string WrapText(const std::string& text, const TextStyle& style, double width_px);
+
 struct RenderOptions {
   int width_px = 1600;
   int height_px = 1100;
