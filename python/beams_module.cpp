@@ -82,7 +82,7 @@ const cli::DrawingModule& Drawing() {
   return cli::Drawing();
 }
 
-// ---- beams.simulate: the rows of `beams simulate --format jsonl`, one per turn, robot and beacon.
+// ---- beams.simulate: the rows of `beams simulate --format json` (JSON Lines), one per turn, robot and beacon.
 
 struct SimulateRow {
   int64_t turn = 0;
