@@ -1,11 +1,14 @@
-// Speed targets of positioning: BM_Total (ToTal, position + reliability +
-// heading, <= 50 ns per call), BM_PoseLeastSquares (4 bearings, consensus + LM + covariance),
-// BM_PrecisionMap (300 x 200 map on one core, <= 20 ms; BM_PrecisionMapExact, and the table
+// Speed targets of positioning: BM_Total (ToTal, position + reliability + heading +
+// consistency) against BM_TotalPublished (the paper's form + libm atan2), ratio <= 0.6
+// (BM_TotalRatio measures both alternately), BM_PoseLeastSquares (4 bearings, consensus +
+// LM + covariance), BM_PrecisionMap (300 x 200 map on one core, <= 20 ms; BM_PrecisionMapExact, and the table
 // building BM_PrecisionEvaluator and BM_CodeVarianceTable of the "exact" model) and
 // BM_Optimize (3 beacons on the EUROBOT band, p95 objective, <= 10 s).
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cmath>
+#include <random>
 
 #include "engine/placement.h"
 #include "engine/pose.h"
@@ -30,25 +33,97 @@ std::vector<BearingObservation> Observe(const std::vector<Eigen::Vector2d>& beac
   return obs;
 }
 
-void BM_Total(benchmark::State& state) {
-  const std::array<Eigen::Vector2d, 3> b = {Eigen::Vector2d(-0.062, -0.062), Eigen::Vector2d(-0.062, 2.062),
+// the published ToTal as written in the paper (three cotangents, the power centre of the
+// three circles, D from the centres' differences) plus one libm atan2 for the heading: the
+// reference BM_Total is measured against.
+struct PublishedFix {
+  double x_m, y_m, heading_rad, reliability;
+  bool ok;
+};
+PublishedFix PublishedTotal(const std::array<Eigen::Vector2d, 3>& b, const std::array<double, 3>& a) {
+  const double x1 = b[0].x() - b[1].x(), y1 = b[0].y() - b[1].y();
+  const double x3 = b[2].x() - b[1].x(), y3 = b[2].y() - b[1].y();
+  const double t12 = 1.0 / std::tan(a[1] - a[0]), t23 = 1.0 / std::tan(a[2] - a[1]);
+  const double t31 = (1.0 - t12 * t23) / (t12 + t23);
+  const double x12 = x1 + t12 * y1, y12 = y1 - t12 * x1;
+  const double x23 = x3 - t23 * y3, y23 = y3 + t23 * x3;
+  const double x31 = (x3 + x1) + t31 * (y3 - y1), y31 = (y3 + y1) - t31 * (x3 - x1);
+  const double k31 = x1 * x3 + y1 * y3 + t31 * (x1 * y3 - x3 * y1);
+  const double d = (x12 - x23) * (y23 - y31) - (y12 - y23) * (x23 - x31);
+  if (d == 0.0) return {0.0, 0.0, 0.0, INFINITY, false};
+  const double inv = 1.0 / d;
+  const double x = b[1].x() + k31 * (y12 - y23) * inv, y = b[1].y() + k31 * (x23 - x12) * inv;
+  double h = std::atan2(b[0].y() - y, b[0].x() - x) - a[0];
+  if (h < 0.0) h += kTwoPi;
+  return {x, y, h, std::abs(inv), true};
+}
+
+// 2^17 distinct random poses on the EUROBOT table (uniform position and heading), so that
+// neither the data nor the branches repeat within a measurement.
+struct TotalPoses {
+  std::array<Eigen::Vector2d, 3> beacons = {Eigen::Vector2d(-0.062, -0.062), Eigen::Vector2d(-0.062, 2.062),
                                             Eigen::Vector2d(3.062, 1.0)};
-  // 64 poses over the table, cycled (no constant folding, realistic branches).
   std::vector<std::array<double, 3>> bearings;
-  for (int k = 0; k < 64; ++k) {
-    Pose2 p;
-    p.pos_m = {0.1 + 2.8 * ((k * 37) % 64) / 64.0, 0.1 + 1.8 * ((k * 11) % 64) / 64.0};
-    p.heading_rad = 0.1 * k;
-    const std::vector<BearingObservation> o = Observe({b[0], b[1], b[2]}, p);
-    bearings.push_back({o[0].bearing_rad, o[1].bearing_rad, o[2].bearing_rad});
+  TotalPoses() {
+    std::mt19937_64 rng(1);
+    std::uniform_real_distribution<double> x(0.0, 3.0), y(0.0, 2.0), h(0.0, kTwoPi);
+    bearings.resize(size_t{1} << 17);
+    for (std::array<double, 3>& a : bearings) {
+      const Eigen::Vector2d p(x(rng), y(rng));
+      const double heading = h(rng);
+      for (int i = 0; i < 3; ++i)
+        a[i] = WrapTwoPi(std::atan2(beacons[i].y() - p.y(), beacons[i].x() - p.x()) - heading);
+    }
   }
+};
+const TotalPoses& Poses() {
+  static const TotalPoses poses;
+  return poses;
+}
+
+void BM_Total(benchmark::State& state) {
+  const TotalPoses& p = Poses();
+  const size_t mask = p.bearings.size() - 1;
   size_t k = 0;
   for (auto _ : state) {
-    const TotalResult r = Total(b, bearings[k++ & 63]);
+    const TotalResult r = Total(p.beacons, p.bearings[k++ & mask]);
     benchmark::DoNotOptimize(r);
   }
 }
 BENCHMARK(BM_Total);
+
+void BM_TotalPublished(benchmark::State& state) {
+  const TotalPoses& p = Poses();
+  const size_t mask = p.bearings.size() - 1;
+  size_t k = 0;
+  for (auto _ : state) {
+    const PublishedFix r = PublishedTotal(p.beacons, p.bearings[k++ & mask]);
+    benchmark::DoNotOptimize(r);
+  }
+}
+BENCHMARK(BM_TotalPublished);
+
+// both over all the poses, alternately, in each iteration: counters ns per call of each and
+// their ratio (beams / published), immune to the machine's drift between two benchmarks.
+void BM_TotalRatio(benchmark::State& state) {
+  const TotalPoses& p = Poses();
+  using Clock = std::chrono::steady_clock;
+  double ours_s = 0.0, published_s = 0.0;
+  for (auto _ : state) {
+    const Clock::time_point t0 = Clock::now();
+    for (const std::array<double, 3>& a : p.bearings) benchmark::DoNotOptimize(Total(p.beacons, a));
+    const Clock::time_point t1 = Clock::now();
+    for (const std::array<double, 3>& a : p.bearings) benchmark::DoNotOptimize(PublishedTotal(p.beacons, a));
+    const Clock::time_point t2 = Clock::now();
+    ours_s += std::chrono::duration<double>(t1 - t0).count();
+    published_s += std::chrono::duration<double>(t2 - t1).count();
+  }
+  const double calls = static_cast<double>(state.iterations()) * static_cast<double>(p.bearings.size());
+  state.counters["beams_ns"] = 1e9 * ours_s / calls;
+  state.counters["published_ns"] = 1e9 * published_s / calls;
+  state.counters["ratio"] = ours_s / published_s;
+}
+BENCHMARK(BM_TotalRatio)->Unit(benchmark::kMillisecond);
 
 void BM_PoseLeastSquares(benchmark::State& state) {
   const std::vector<Eigen::Vector2d> b = {{-0.062, -0.062}, {-0.062, 2.062}, {3.062, 2.062}, {3.062, -0.062}};

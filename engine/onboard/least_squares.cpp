@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "total.h"
 #include "units.h"
@@ -100,6 +101,13 @@ std::vector<bool> Gate(const Pose2& pose, const std::vector<BearingObservation>&
   return in;
 }
 
+// an angle in degrees for a message, 0.1 deg.
+std::string FormatDeg(double rad) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f", RadToDeg(rad));
+  return text;
+}
+
 int Count(const std::vector<bool>& v) { return static_cast<int>(std::count(v.begin(), v.end(), true)); }
 
 // distinct beacon spots among the used observations, up to 3 (enough to decide).
@@ -161,6 +169,11 @@ bool PoseOptions::Validate(std::string* why) const {
   if (!(outlier_gate_sigma > 0.0)) return fail("outlier_gate_sigma: expected > 0");
   if (!(ellipse_k_sigma > 0.0)) return fail("ellipse_k_sigma: expected > 0");
   if (!(singular_condition > 0.0 && singular_condition < 1.0)) return fail("singular_condition: expected in (0, 1)");
+  std::string total_why;
+  if (!total.Validate(&total_why)) {
+    if (why) *why = "total." + total_why;
+    return false;
+  }
   return true;
 }
 
@@ -173,6 +186,7 @@ const char* ToString(PoseStatus status) {
     case PoseStatus::kCollinear: return "collinear";
     case PoseStatus::kSingular: return "singular";
     case PoseStatus::kNoConvergence: return "no_convergence";
+    case PoseStatus::kInconsistent: return "inconsistent";
   }
   return "invalid_input";
 }
@@ -230,7 +244,7 @@ PoseEstimate EstimatePose(const std::vector<BearingObservation>& obs, const Pose
   // start: the ToTal fix of every triple of distinct spots; the best has the most bearings
   // within the gate, then the smallest chi2 over them (all bearings when not rejecting).
   const double gate = opt.reject_outliers ? opt.outlier_gate_sigma : INFINITY;
-  bool found = false;
+  bool found = false, inconsistent = false;
   Pose2 start;
   int best_count = -1;
   double best_chi2 = INFINITY;
@@ -238,7 +252,8 @@ PoseEstimate EstimatePose(const std::vector<BearingObservation>& obs, const Pose
     for (size_t j = i + 1; j < n; ++j) {
       for (size_t k = j + 1; k < n; ++k) {
         const TotalResult t = Total({obs[i].beacon_m, obs[j].beacon_m, obs[k].beacon_m},
-                                    {obs[i].bearing_rad, obs[j].bearing_rad, obs[k].bearing_rad});
+                                    {obs[i].bearing_rad, obs[j].bearing_rad, obs[k].bearing_rad}, opt.total);
+        inconsistent = inconsistent || t.status == TotalStatus::kInconsistent;
         if (!t.ok()) continue;
         Pose2 p;
         p.pos_m = t.pos_m;
@@ -256,6 +271,11 @@ PoseEstimate EstimatePose(const std::vector<BearingObservation>& obs, const Pose
     }
   }
   if (!found) {
+    if (inconsistent)
+      return Fail(PoseStatus::kInconsistent,
+                  "no three bearings are of one pose: each triple's fix reprojects a bearing more than " +
+                      FormatDeg(opt.total.max_residual_rad) + " deg off (a bearing off by 180 deg?)",
+                  n);
     if (Collinear(spots))
       return Fail(PoseStatus::kCollinear, "the robot is on the line of collinear beacons: position not observable", n);
     return Fail(PoseStatus::kSingular, "the robot is on the circle through the beacons: position not observable", n);
@@ -300,8 +320,12 @@ PoseEstimate EstimatePose(const std::vector<BearingObservation>& obs, const Pose
     return e;
   }
   e.status = PoseStatus::kOk;
-  const int rejected = static_cast<int>(n) - e.used;
-  e.message = rejected == 0 ? "ok" : "ok, " + std::to_string(rejected) + " bearing(s) rejected as not fitting";
+  e.message = "ok";
+  for (size_t i = 0; i < n; ++i) {
+    if (use[i]) continue;
+    e.message += (e.message == "ok" ? "; rejected as not fitting: bearing " : ", bearing ") + std::to_string(i + 1) +
+                 " (residual " + FormatDeg(Residual(fit.pose, obs[i], nullptr)) + " deg)";
+  }
   return e;
 }
 

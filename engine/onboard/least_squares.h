@@ -1,7 +1,8 @@
 // Pose from N >= 3 bearings (paper sections I-B, V-B): weighted least squares on
 // (x, y, heading) by Levenberg-Marquardt, started from the best ToTal fix of all beacon
-// triples (total.h); a bearing that does not fit (a ghost or a mis-decoded beacon) is
-// rejected by a consensus over the triples and a sigma gate. The covariance is the
+// triples (total.h) that reproject within their tolerance; a bearing that does not fit (a
+// ghost or a mis-decoded beacon) is rejected by a consensus over the triples and a sigma
+// gate, and named in the message. The covariance is the
 // linearisation (J^T W J)^-1 with W = diag(1 / sigma_i^2), sigma_i the caller's model of each
 // bearing (engine/pose.h gives the scene's). The error ellipse of the position block has
 // k-sigma semi-axes k sqrt(lambda) along the eigenvectors.
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "geometry.h"
+#include "total.h"
 
 namespace beams {
 
@@ -31,6 +33,7 @@ struct PoseOptions {
   double ellipse_k_sigma = 1.0;       // semi-axes of the reported ellipse, in sigmas
   double singular_condition = 1e-12;  // smallest / largest eigenvalue of the normalised
                                       // information matrix under which the fix is degenerate
+  TotalOptions total;                 // the triples' starts: a triple off its own fix is skipped
 
   bool Validate(std::string* why) const;
 };
@@ -43,6 +46,7 @@ enum class PoseStatus {
   kCollinear,          // robot on the line of collinear beacons: position not observable
   kSingular,           // robot on the circle through the beacons (information matrix singular)
   kNoConvergence,      // the iterations did not settle
+  kInconsistent,       // no triple of bearings is of one pose (total.h: a half-turn error)
 };
 const char* ToString(PoseStatus status);
 
