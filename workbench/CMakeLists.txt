@@ -21,6 +21,7 @@ add_library(beams_cli STATIC
   cmd_triangulate.cpp
   cmd_tune.cpp
   drawing/loader.cpp
+  triangulate_batch.cpp
   progress.cpp
   watch.cpp
 )
