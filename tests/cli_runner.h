@@ -50,6 +50,7 @@ struct RunSpec {
   std::string env;         // prepended with env(1), e.g. "LP_NUM_THREADS=1"
   std::string stdout_to;   // a file or device for stdout instead of capturing it ("/dev/full")
   double interrupt_after_s = 0.0;  // > 0: SIGINT after this long (Ctrl-C)
+  std::string stdin_from;  // a file for stdin instead of /dev/null
 };
 
 // run `beams ARGS...` with stdin from /dev/null.
@@ -59,7 +60,7 @@ inline CliResult RunBeamsWith(const std::vector<std::string>& args, const RunSpe
   std::string cmd = spec.env.empty() ? "" : "env " + spec.env + " ";
   cmd += Quote(BEAMS_EXE);
   for (const std::string& a : args) cmd += " " + Quote(a);
-  cmd += " < /dev/null > " + Quote(spec.stdout_to.empty() ? base + ".out" : spec.stdout_to) + " 2> " + Quote(base + ".err");
+  cmd += " < " + Quote(spec.stdin_from.empty() ? "/dev/null" : spec.stdin_from) + " > " + Quote(spec.stdout_to.empty() ? base + ".out" : spec.stdout_to) + " 2> " + Quote(base + ".err");
   if (spec.interrupt_after_s > 0.0)
     cmd = "sh -c " + Quote(cmd + " & pid=$!; sleep " + std::to_string(spec.interrupt_after_s) +
                            "; kill -INT $pid; wait $pid; echo $? > " + Quote(base + ".rc"));

@@ -92,6 +92,30 @@ TEST(LeastSquares, RejectsABearingThatDoesNotFit) {
   EXPECT_LT((eg.pose.pos_m - truth.pos_m).norm(), kPositionTolerance_m);
 }
 
+TEST(LeastSquares, ABearingOffByHalfATurn) {
+  const std::vector<Eigen::Vector2d> three = {{-0.062, -0.062}, {-0.062, 2.062}, {3.062, 1.0}};
+  const Pose2 truth = MakePose(1.2, 0.7, 0.5);
+  // three bearings, one turned by 180 deg: they meet modulo pi only, no pose.
+  std::vector<BearingObservation> obs = Observe(three, truth, DegToRad(0.05));
+  obs[2].bearing_rad += kPi;
+  const PoseEstimate e = EstimatePose(obs);
+  EXPECT_EQ(e.status, PoseStatus::kInconsistent);
+  EXPECT_NE(e.message.find("180 deg"), std::string::npos) << e.message;
+  // four: the triple without it wins, and the message names it (input order, from 1).
+  std::vector<BearingObservation> four = Observe(kFour, truth, DegToRad(0.05));
+  four[3].bearing_rad += kPi;
+  const PoseEstimate f = EstimatePose(four);
+  ASSERT_TRUE(f.ok()) << f.message;
+  EXPECT_FALSE(f.inlier[3]);
+  EXPECT_EQ(f.used, 3);
+  EXPECT_LT((f.pose.pos_m - truth.pos_m).norm(), kPositionTolerance_m);
+  EXPECT_NE(f.message.find("rejected as not fitting: bearing 4 (residual"), std::string::npos) << f.message;
+  EXPECT_EQ(ToString(PoseStatus::kInconsistent), std::string("inconsistent"));
+  PoseOptions bad;
+  bad.total.max_residual_rad = -1.0;
+  EXPECT_EQ(EstimatePose(four, bad).status, PoseStatus::kInvalidInput);
+}
+
 TEST(LeastSquares, DegenerateAndBadInput) {
   const Pose2 truth = MakePose(1.0, 1.0, 0.0);
   EXPECT_EQ(EstimatePose(Observe({{0, 0}, {3, 0}}, truth, 1e-3)).status, PoseStatus::kTooFewBearings);

@@ -13,6 +13,9 @@ namespace beams {
 namespace {
 
 constexpr double kPositionTolerance_m = 1e-9;
+// exact bearings (double atan2 of the pose) anywhere on the EUROBOT table: the published
+// form's worst over 10^6 poses is 0.61 nm, beams' 0.55 nm (docs/positioning.md).
+constexpr double kExactBearingsTolerance_m = 10e-9;
 constexpr double kHeadingTolerance_rad = 1e-9;
 constexpr double kNearLineTolerance_m = 1e-6;
 
@@ -28,25 +31,55 @@ double HeadingError(double a, double b) { return std::abs(WrapPi(a - b)); }
 
 const Beacons kEurobot = {Eigen::Vector2d(-0.062, -0.062), Eigen::Vector2d(-0.062, 2.062), Eigen::Vector2d(3.062, 1.0)};
 
-TEST(Total, RecoversRandomPosesOnTheTable) {
+// the paper's algorithm as published (three cotangents, the power centre), for comparison.
+Eigen::Vector2d PublishedPosition(const Beacons& b, const std::array<double, 3>& a) {
+  const double x1 = b[0].x() - b[1].x(), y1 = b[0].y() - b[1].y();
+  const double x3 = b[2].x() - b[1].x(), y3 = b[2].y() - b[1].y();
+  const double t12 = 1.0 / std::tan(a[1] - a[0]), t23 = 1.0 / std::tan(a[2] - a[1]);
+  const double t31 = (1.0 - t12 * t23) / (t12 + t23);
+  const double x12 = x1 + t12 * y1, y12 = y1 - t12 * x1;
+  const double x23 = x3 - t23 * y3, y23 = y3 + t23 * x3;
+  const double x31 = (x3 + x1) + t31 * (y3 - y1), y31 = (y3 + y1) - t31 * (x3 - x1);
+  const double k31 = x1 * x3 + y1 * y3 + t31 * (x1 * y3 - x3 * y1);
+  const double d = (x12 - x23) * (y23 - y31) - (y12 - y23) * (x23 - x31);
+  return {b[1].x() + k31 * (y12 - y23) / d, b[1].y() + k31 * (x23 - x12) / d};
+}
+
+// 200 000 random poses, the beacons' circle (through the table) included: within 10 nm
+// wherever the published form is, and the published form is everywhere but on the circle.
+TEST(Total, ExactBearingsWithinTenNanometresOnTheTable) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> x(0.0, 3.0), y(0.0, 2.0), h(0.0, kTwoPi);
-  int checked = 0;
-  for (int t = 0; t < 20000; ++t) {
+  constexpr int kPoses = 200000;
+  int checked = 0, on_circle = 0, published_off = 0;
+  double worst_m = 0.0, worst_reliability = 0.0;
+  for (int t = 0; t < kPoses; ++t) {
     const Eigen::Vector2d p(x(rng), y(rng));
     const double heading = h(rng);
-    const TotalResult r = Total(kEurobot, Bearings(kEurobot, p, heading));
-    ASSERT_TRUE(r.ok()) << r.message;
-    // close to the beacons' circle the fix degrades as 1/|D|: the paper's validation gate.
-    if (r.reliability > 1e3) continue;
+    const std::array<double, 3> a = Bearings(kEurobot, p, heading);
+    const TotalResult r = Total(kEurobot, a);
+    if (r.status == TotalStatus::kOnCircle) {
+      ++on_circle;
+      continue;
+    }
+    ASSERT_TRUE(r.ok()) << r.message << " at " << p.transpose();
+    if ((PublishedPosition(kEurobot, a) - p).norm() > kExactBearingsTolerance_m) {
+      ++published_off;
+      continue;
+    }
     ++checked;
-    EXPECT_NEAR(r.pos_m.x(), p.x(), kPositionTolerance_m);
-    EXPECT_NEAR(r.pos_m.y(), p.y(), kPositionTolerance_m);
-    EXPECT_LT(HeadingError(r.heading_rad, heading), kHeadingTolerance_rad);
-    EXPECT_GE(r.heading_rad, 0.0);
-    EXPECT_LT(r.heading_rad, kTwoPi);
+    worst_m = std::max(worst_m, (r.pos_m - p).norm());
+    worst_reliability = std::max(worst_reliability, r.reliability);
+    ASSERT_LT((r.pos_m - p).norm(), kExactBearingsTolerance_m) << p.transpose() << " reliability " << r.reliability;
+    ASSERT_LT(HeadingError(r.heading_rad, heading), kHeadingTolerance_rad);
+    ASSERT_GE(r.heading_rad, 0.0);
+    ASSERT_LT(r.heading_rad, kTwoPi);
   }
-  EXPECT_GT(checked, 19000);
+  EXPECT_EQ(checked + on_circle + published_off, kPoses);
+  EXPECT_EQ(checked, kPoses) << on_circle << " on the circle, " << published_off << " where the published form is off";
+  // the poses reach close to the circle (1/|D| large), where the former form lost 3-4 um.
+  EXPECT_GT(worst_reliability, 1e6);
+  RecordProperty("worst_nm", std::to_string(1e9 * worst_m));
 }
 
 TEST(Total, RecoversRandomPosesWithRandomBeaconsInAnyOrder) {
@@ -162,6 +195,75 @@ TEST(Total, BadInput) {
   EXPECT_EQ(Total({kEurobot[0], kEurobot[0], kEurobot[2]}, {0.1, 0.2, 0.3}).status, TotalStatus::kCoincidentBeacons);
   EXPECT_EQ(Total({kEurobot[0], kEurobot[1], kEurobot[0]}, {0.1, 0.2, 0.3}).status, TotalStatus::kCoincidentBeacons);
   EXPECT_STRNE(Total(kEurobot, {0.1, NAN, 0.3}).message, "");
+}
+
+// the pose behind the two sets of bearings of docs/positioning.md "Consistency": (1.2, 0.7)
+// m, heading 28.6479 deg (0.5 rad).
+const Eigen::Vector2d kFixPos(1.2, 0.7);
+constexpr double kFixHeading_rad = 0.5;
+
+TEST(Total, ABearingOffByHalfATurnIsInconsistent) {
+  const std::array<double, 3> exact = Bearings(kEurobot, kFixPos, kFixHeading_rad);
+  // by hand: to B1 (-0.062, -0.062) atan2(-0.762, -1.262) - 28.648 deg = -177.524 deg.
+  EXPECT_NEAR(RadToDeg(WrapPi(exact[0])), -177.524164037, 1e-8);
+  for (int k = 0; k < 3; ++k) {
+    std::array<double, 3> a = exact;
+    a[k] += kPi;
+    const TotalResult r = Total(kEurobot, a);
+    EXPECT_EQ(r.status, TotalStatus::kInconsistent) << "bearing " << k + 1;
+    EXPECT_FALSE(r.ok());
+    // modulo pi the fix is the pose; reprojected, the flipped bearing is half a turn off.
+    EXPECT_LT((r.pos_m - kFixPos).norm(), kPositionTolerance_m);
+    const std::array<double, 3> res = TotalResiduals(kEurobot, a, r);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(std::abs(res[i]), i == k ? kPi : 0.0, 1e-9) << k << " " << i;
+    // a tolerance of a whole half-turn accepts it.
+    TotalOptions loose;
+    loose.max_residual_rad = kPi;
+    EXPECT_TRUE(Total(kEurobot, a, loose).ok());
+    loose.max_residual_rad = DegToRad(179.0);
+    EXPECT_EQ(Total(kEurobot, a, loose).status, TotalStatus::kInconsistent);
+  }
+  // all three turned by half a turn: the same pose looking the other way.
+  const TotalResult back = Total(kEurobot, {exact[0] + kPi, exact[1] + kPi, exact[2] + kPi});
+  ASSERT_TRUE(back.ok());
+  EXPECT_LT((back.pos_m - kFixPos).norm(), kPositionTolerance_m);
+  EXPECT_LT(HeadingError(back.heading_rad, kFixHeading_rad + kPi), kHeadingTolerance_rad);
+}
+
+TEST(Total, EqualBearingsToTwoBeaconsAndTheThirdOpposite) {
+  // 10, 10, 200 deg: B1 and B2 straight ahead together puts the robot on their line beyond
+  // one of them, from where B3 cannot be behind (it was answered (-0.062, 18.7) "ok").
+  const TotalResult r = Total(kEurobot, {DegToRad(10.0), DegToRad(10.0), DegToRad(200.0)});
+  EXPECT_EQ(r.status, TotalStatus::kInconsistent);
+  EXPECT_NEAR(r.pos_m.x(), -0.062, 1e-9);  // on the line x = -0.062 of B1 and B2
+}
+
+TEST(Total, EveryFlippedBearingOfRandomPosesIsCaught) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> x(0.0, 3.0), y(0.0, 2.0), h(0.0, kTwoPi);
+  int checked = 0;
+  for (int t = 0; t < 30000; ++t) {
+    const Eigen::Vector2d p(x(rng), y(rng));
+    std::array<double, 3> a = Bearings(kEurobot, p, h(rng));
+    if (!Total(kEurobot, a).ok()) continue;  // on the circle
+    a[static_cast<size_t>(t % 3)] += kPi;
+    EXPECT_EQ(Total(kEurobot, a).status, TotalStatus::kInconsistent) << p.transpose();
+    ++checked;
+  }
+  EXPECT_GT(checked, 29990);
+}
+
+TEST(Total, OptionsAreValidated) {
+  std::string why;
+  EXPECT_TRUE(TotalOptions{}.Validate(&why));
+  EXPECT_NEAR(TotalOptions{}.max_residual_rad, DegToRad(1.0), 1e-15);
+  TotalOptions bad;
+  bad.max_residual_rad = 0.0;
+  EXPECT_FALSE(bad.Validate(&why));
+  EXPECT_NE(why.find("max_residual_rad"), std::string::npos);
+  bad.max_residual_rad = 4.0;
+  EXPECT_FALSE(bad.Validate(&why));
+  EXPECT_STREQ(ToString(TotalStatus::kInconsistent), "inconsistent");
 }
 
 }  // namespace

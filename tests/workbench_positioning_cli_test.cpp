@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "tests/cli_runner.h"
@@ -69,6 +70,166 @@ TEST(PositioningCli, TriangulateOnTheCircleHasNoFix) {
                                 "--format", "json"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "on_circle");
+}
+
+const std::vector<std::string> kEurobotBeacons = {"--beacon=-0.062,-0.062", "--beacon=-0.062,2.062", "--beacon=3.062,1.0"};
+
+std::vector<std::string> Triangulate(std::vector<std::string> args) {
+  std::vector<std::string> all = {"triangulate"};
+  all.insert(all.end(), kEurobotBeacons.begin(), kEurobotBeacons.end());
+  all.insert(all.end(), args.begin(), args.end());
+  return all;
+}
+
+TEST(PositioningCli, TriangulateInconsistentBearings) {
+  // the pose (1.2, 0.7) m, 28.6479 deg: bearings -177.524164037, 104.169638226 and
+  // 340.504782543 (by hand, atan2 of the beacons); the third turned by 180 deg.
+  const CliResult flipped = RunBeams(Triangulate({"--bearing=-177.524164037", "--bearing=104.169638226",
+                                                  "--bearing=160.504782543", "--format", "json"}));
+  EXPECT_EQ(flipped.exit_code, 1);
+  const nlohmann::json j = nlohmann::json::parse(flipped.out);
+  EXPECT_EQ(j["status"], "inconsistent");
+  EXPECT_NEAR(std::abs(j["residuals_deg"][2].get<double>()), 180.0, 1e-6);
+  EXPECT_NE(flipped.err.find("bearing 3 is"), std::string::npos) << flipped.err;
+  const CliResult right = RunBeams(Triangulate({"--bearing=-177.524164037", "--bearing=104.169638226",
+                                                "--bearing=340.504782543", "--format", "json"}));
+  ASSERT_EQ(right.exit_code, 0) << right.err;
+  EXPECT_NEAR(nlohmann::json::parse(right.out)["x"].get<double>(), 1.2, 1e-9);
+  // 10, 10, 200: B1 and B2 ahead together, B3 behind.
+  const CliResult same = RunBeams(Triangulate({"--bearing=10", "--bearing=10", "--bearing=200"}));
+  EXPECT_EQ(same.exit_code, 1);
+  EXPECT_NE(same.out.find("inconsistent"), std::string::npos);
+  // a tolerance of 180 deg takes any set.
+  EXPECT_EQ(RunBeams(Triangulate({"--bearing=10", "--bearing=10", "--bearing=200", "--max-residual-deg", "180"})).exit_code, 0);
+  EXPECT_EQ(RunBeams(Triangulate({"--bearing=10", "--bearing=10", "--bearing=200", "--max-residual-deg", "0"})).exit_code, 2);
+}
+
+TEST(PositioningCli, TriangulateLeastSquaresRejectsAndReportsTheCovariance) {
+  // robot at (1, 1), heading 0, beacons at the corners of a 2 m square, the fourth bearing
+  // turned by 180 deg: rejected, named.
+  const std::vector<std::string> square = {"triangulate", "--beacon", "2,2", "--beacon", "0,2", "--beacon", "0,0",
+                                           "--beacon", "2,0", "--bearing", "45", "--bearing", "135", "--bearing", "225"};
+  std::vector<std::string> args = square;
+  for (const char* a : {"--bearing", "135", "--format", "json"}) args.push_back(a);
+  const CliResult r = RunBeams(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["rejected"], nlohmann::json::array({4}));
+  EXPECT_NE(j["message"].get<std::string>().find("bearing 4"), std::string::npos);
+  EXPECT_FALSE(j.contains("covariance"));
+  // all four, sigma 0.1 deg: each bearing's gradient is (dy, -dx, -2) / 2 at distance
+  // sqrt 2, so J^T J = diag(1, 1, 4) / sigma^2 and the covariance diag(s^2, s^2, s^2 / 4).
+  args = square;
+  for (const char* a : {"--bearing", "315", "--sigma-deg", "0.1", "--format", "json"}) args.push_back(a);
+  const CliResult c = RunBeams(args);
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const nlohmann::json k = nlohmann::json::parse(c.out);
+  const double s = 0.1 * M_PI / 180.0;
+  EXPECT_NEAR(k["covariance"][0][0].get<double>(), s * s, 1e-15);
+  EXPECT_NEAR(k["covariance"][1][1].get<double>(), s * s, 1e-15);
+  EXPECT_NEAR(k["covariance"][2][2].get<double>(), s * s / 4.0, 1e-15);
+  EXPECT_NEAR(k["covariance"][0][1].get<double>(), 0.0, 1e-15);
+  EXPECT_NEAR(k["heading_sigma_deg"].get<double>(), 0.05, 1e-9);
+  EXPECT_NEAR(k["semi_major_m"].get<double>(), s, 1e-12);
+  EXPECT_EQ(k["sigma_deg"].get<double>(), 0.1);
+}
+
+// a scratch file with `text`.
+std::string WriteScratch(const std::string& dir, const std::string& name, const std::string& text) {
+  const std::string path = dir + "/" + name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+TEST(PositioningCli, TriangulateBatchCsvAndJsonLines) {
+  const std::string dir = ScratchDir("pos-batch");
+  // line 2: the pose (1.2, 0.7); 3: a half-turn error; 4: blank; 5: a comment; 6: two
+  // bearings only (an empty cell).
+  const std::string csv = WriteScratch(dir, "sets.csv",
+                                       "bearing1_deg,bearing2_deg,bearing3_deg\n"
+                                       "-177.524164037,104.169638226,340.504782543\n"
+                                       "10,10,200\n\n# a comment\n270,0,\r\n");
+  const CliResult r = RunBeams(Triangulate({"--input", csv, "--format", "csv"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> lines = Lines(r.out);
+  ASSERT_EQ(lines.size(), 4u) << r.out;
+  EXPECT_EQ(lines[0], "line,x_m,y_m,heading_deg,reliability,status,method");
+  EXPECT_EQ(lines[1].substr(0, 2), "2,");
+  EXPECT_NEAR(std::stod(lines[1].substr(2)), 1.2, 1e-9);
+  EXPECT_NE(lines[1].find(",ok,total"), std::string::npos);
+  EXPECT_EQ(lines[2], "3,,,,,inconsistent,total");
+  EXPECT_EQ(lines[3], "6,,,,,too_few_bearings,none");
+  // the same from standard input.
+  RunSpec spec;
+  spec.stdin_from = csv;
+  const CliResult in = RunBeamsWith(Triangulate({"--input", "-", "--format", "csv"}), spec);
+  ASSERT_EQ(in.exit_code, 0) << in.err;
+  EXPECT_EQ(in.out, r.out);
+  // JSON Lines, per-line beacons on the first (the 3-4-5 hand case), the scene's on the second.
+  const std::string jsonl = WriteScratch(dir, "sets.jsonl",
+                                         "{\"bearings_deg\": [270, 0, 90], \"beacons_m\": [[3, 0], [0, 4], [-3, 0]]}\n"
+                                         "{\"bearings_deg\":[-177.524164037,104.169638226,340.504782543]}\n"
+                                         "{\"bearings_deg\":[1,null,3]}");
+  const CliResult j = RunBeams({"triangulate", "--scene", SourcePath("scenes/eurobot.json"), "--input", jsonl, "--format", "json"});
+  ASSERT_EQ(j.exit_code, 0) << j.err;
+  const std::vector<std::string> out = Lines(j.out);
+  ASSERT_EQ(out.size(), 3u) << j.out;
+  const nlohmann::json first = nlohmann::json::parse(out[0]), second = nlohmann::json::parse(out[1]);
+  EXPECT_EQ(first["line"], 1);
+  EXPECT_NEAR(first["x"].get<double>(), 0.0, kTolerance_m);
+  EXPECT_NEAR(first["heading_deg"].get<double>(), 90.0, 1e-7);
+  EXPECT_NEAR(second["x"].get<double>(), 1.2, 1e-9);
+  EXPECT_NEAR(second["y"].get<double>(), 0.7, 1e-9);
+  EXPECT_EQ(nlohmann::json::parse(out[2])["status"], "too_few_bearings");
+  // CSV with per-line beacons: more bearings go to the least squares.
+  const std::string four = WriteScratch(dir, "four.csv",
+                                        "bearing1_deg,bearing2_deg,bearing3_deg,bearing4_deg,x1_m,y1_m,x2_m,y2_m,x3_m,y3_m,x4_m,y4_m\n"
+                                        "45,135,225,315,2,2,0,2,0,0,2,0\n");
+  const CliResult f = RunBeams({"triangulate", "--input", four, "--format", "json"});
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  const nlohmann::json ls = nlohmann::json::parse(f.out);
+  EXPECT_EQ(ls["method"], "least_squares");
+  EXPECT_NEAR(ls["x"].get<double>(), 1.0, kTolerance_m);
+}
+
+TEST(PositioningCli, TriangulateBatchBadLines) {
+  const std::string dir = ScratchDir("pos-batch-bad");
+  struct Case {
+    std::string text, expected;
+  };
+  const std::vector<Case> cases = {
+      {"bearing1_deg,bearing2_deg,bearing3_deg\n1,2,3\n1,x,3\n", "line 3: bearing2_deg: expected a finite angle"},
+      {"bearing1_deg,bearing2_deg,bearing3_deg\n1,2,3,4\n", "line 2: column 4"},
+      {"bearing1_deg,bearing2_deg,bearing3_deg\n1,2\n", "line 2: columns: expected 3"},
+      {"bearing1_deg,bearing2_deg,speed\n", "line 1: CSV header, column 3"},
+      {"bearing1_deg,bearing3_deg\n", "line 1: CSV header"},
+      {"{\"bearings_deg\":[1,2,3]}\n{\"bearings_deg\":[1,2,\"a\"]}\n", "line 2: bearings_deg[2]: expected a finite number"},
+      {"{\"bearings_deg\":[1,2,3],\"speed\":1}\n", "line 1: speed: expected bearings_deg or beacons_m"},
+      {"{\"bearings_deg\":[1,2,3],\"beacons_m\":[[0,0],[1,0]]}\n", "line 1: beacons_m: expected 3 beacons"},
+      {"{\"bearings_deg\":[1,2,3]} x\n", "line 1: line: expected nothing after the object"},
+      {"{\"bearings_deg\":[1,2]}\n", "line 1: bearings: expected 3 (one per beacon), found 2"},
+  };
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const std::string path = WriteScratch(dir, "bad" + std::to_string(i), cases[i].text);
+    const CliResult r = RunBeams(Triangulate({"--input", path, "--format", "csv"}));
+    EXPECT_EQ(r.exit_code, 2) << cases[i].text;
+    EXPECT_NE(r.err.find(path + " " + cases[i].expected), std::string::npos) << r.err;
+    EXPECT_EQ(r.out, "") << "no partial output for a file";
+  }
+  // no beacons at all.
+  const std::string lone = WriteScratch(dir, "lone.csv", "bearing1_deg,bearing2_deg,bearing3_deg\n1,2,3\n");
+  const CliResult none = RunBeams({"triangulate", "--input", lone});
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("line 2: bearings: expected the line's beacons"), std::string::npos) << none.err;
+  // standard input streams: the lines before the bad one are answered.
+  RunSpec spec;
+  spec.stdin_from = WriteScratch(dir, "stream.csv", "bearing1_deg,bearing2_deg,bearing3_deg\n1,2,3\n1,x,3\n");
+  const CliResult s = RunBeamsWith(Triangulate({"--input", "-", "--format", "csv"}), spec);
+  EXPECT_EQ(s.exit_code, 2);
+  EXPECT_NE(s.err.find("standard input line 3: bearing2_deg"), std::string::npos) << s.err;
+  EXPECT_EQ(Lines(s.out).size(), 2u) << s.out;
+  EXPECT_EQ(RunBeams(Triangulate({"--input", dir + "/missing.csv"})).exit_code, 2);
+  EXPECT_EQ(RunBeams(Triangulate({"--input", lone, "--bearing", "1"})).exit_code, 2);
 }
 
 TEST(PositioningCli, MapSummaryAndGrid) {
