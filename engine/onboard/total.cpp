@@ -29,18 +29,28 @@ constexpr uint64_t kSignBit = uint64_t{1} << 63;
   // round to nearest by the 1.5 * 2^52 shift (exact for |x| < 2^50): the low bits of the
   // shifted sum are n in two's complement.
   constexpr double kShift = 6755399441055744.0;
-  const Eigen::Array2d shifted = x * kTwoOverPi + kShift;
-  const Eigen::Array2d n = shifted - kShift;
-  const Eigen::Array2d r = (x - n * kPio2Hi) - n * kPio2Lo;
+  alignas(16) static constexpr double kReduce[4][2] = {
+      {kTwoOverPi, kTwoOverPi}, {kShift, kShift}, {kPio2Hi, kPio2Hi}, {kPio2Lo, kPio2Lo}};
+  auto R = [](int i) { return Eigen::Map<const Eigen::Array2d, Eigen::Aligned16>(kReduce[i]); };
+  const Eigen::Array2d shifted = x * R(0) + R(1);
+  const Eigen::Array2d n = shifted - R(1);
+  const Eigen::Array2d r = (x - n * R(2)) - n * R(3);
   const Eigen::Array2d z = r * r, z2 = z * z, z4 = z2 * z2;
-  // sin r / r = sum (-z)^k / (2k+1)!, cos r = sum (-z)^k / (2k)!, k = 0..7 / 0..8.
-  const Eigen::Array2d ps =
-      ((1.0 - z * (1.0 / 6)) + z2 * (1.0 / 120 - z * (1.0 / 5040))) +
-      z4 * ((1.0 / 362880 - z * (1.0 / 39916800)) + z2 * (1.0 / 6227020800 - z * (1.0 / 1307674368000)));
-  const Eigen::Array2d pc =
-      ((1.0 - z * 0.5) + z2 * (1.0 / 24 - z * (1.0 / 720))) +
-      z4 * ((1.0 / 40320 - z * (1.0 / 3628800)) + z2 * (1.0 / 479001600 - z * (1.0 / 87178291200)) +
-            z4 * (1.0 / 20922789888000));
+  // sin r / r = sum (-z)^k / (2k+1)!, cos r = sum (-z)^k / (2k)!, k = 0..7 / 0..8; each
+  // coefficient stored twice, so that it loads as one packed pair (SSE2 cannot broadcast).
+  alignas(16) static constexpr double kSin[8][2] = {
+      {1.0, 1.0}, {1.0 / 6, 1.0 / 6}, {1.0 / 120, 1.0 / 120}, {1.0 / 5040, 1.0 / 5040},
+      {1.0 / 362880, 1.0 / 362880}, {1.0 / 39916800, 1.0 / 39916800}, {1.0 / 6227020800, 1.0 / 6227020800},
+      {1.0 / 1307674368000, 1.0 / 1307674368000}};
+  alignas(16) static constexpr double kCos[9][2] = {
+      {1.0, 1.0}, {0.5, 0.5}, {1.0 / 24, 1.0 / 24}, {1.0 / 720, 1.0 / 720}, {1.0 / 40320, 1.0 / 40320},
+      {1.0 / 3628800, 1.0 / 3628800}, {1.0 / 479001600, 1.0 / 479001600}, {1.0 / 87178291200, 1.0 / 87178291200},
+      {1.0 / 20922789888000, 1.0 / 20922789888000}};
+  auto S = [](int i) { return Eigen::Map<const Eigen::Array2d, Eigen::Aligned16>(kSin[i]); };
+  auto C = [](int i) { return Eigen::Map<const Eigen::Array2d, Eigen::Aligned16>(kCos[i]); };
+  const Eigen::Array2d ps = ((S(0) - z * S(1)) + z2 * (S(2) - z * S(3))) + z4 * ((S(4) - z * S(5)) + z2 * (S(6) - z * S(7)));
+  const Eigen::Array2d pc = ((C(0) - z * C(1)) + z2 * (C(2) - z * C(3))) +
+                            z4 * ((C(4) - z * C(5)) + z2 * (C(6) - z * C(7)) + z4 * C(8));
   const Eigen::Array2d sr = r * ps;
   // odd quadrants swap sine and cosine, quadrants 2-3 negate the sine, 1-2 the cosine.
   for (int k = 0; k < 2; ++k) {
