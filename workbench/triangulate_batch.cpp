@@ -1,5 +1,6 @@
 #include "workbench/triangulate_batch.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -96,12 +97,20 @@ void BatchParser::Header(std::string_view line, int64_t number) {
     if (comma == std::string_view::npos) comma = line.size();
     const std::string_view name = Trim(line.substr(start, comma - start));
     Column c{Column::kBearing, 0};
-    if (int k = Numbered(name, "bearing", "_deg")) c = {Column::kBearing, k - 1}, bearings = std::max(bearings, k);
-    else if (int kx = Numbered(name, "x", "_m")) c = {Column::kX, kx - 1}, xs = std::max(xs, kx);
-    else if (int ky = Numbered(name, "y", "_m")) c = {Column::kY, ky - 1}, ys = std::max(ys, ky);
-    else
+    const int kb = Numbered(name, "bearing", "_deg"), kx = Numbered(name, "x", "_m"), ky = Numbered(name, "y", "_m");
+    if (kb > 0) {
+      c = {Column::kBearing, kb - 1};
+      bearings = std::max(bearings, kb);
+    } else if (kx > 0) {
+      c = {Column::kX, kx - 1};
+      xs = std::max(xs, kx);
+    } else if (ky > 0) {
+      c = {Column::kY, ky - 1};
+      ys = std::max(ys, ky);
+    } else {
       Fail(number, "CSV header, column " + std::to_string(columns_.size() + 1),
            "bearing1_deg, bearing2_deg, ... and optionally x1_m, y1_m, ... (the line's beacons)", name);
+    }
     for (size_t j = 0; j < columns_.size(); ++j)
       if (columns_[j].kind == c.kind && columns_[j].index == c.index)
         Fail(number, "CSV header, column " + std::to_string(columns_.size() + 1), "each column once", name);
