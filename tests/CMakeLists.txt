@@ -25,6 +25,13 @@ target_compile_definitions(beams_onboard_tests PRIVATE BEAMS_SOURCE_DIR="${PROJE
 target_link_libraries(beams_onboard_tests PRIVATE beams::onboard GTest::gtest_main beams_warnings)
 gtest_discover_tests(beams_onboard_tests DISCOVERY_TIMEOUT 60)
 
+# the repository's own rules (docs/design.md "Layout"): includes point one way, no cycle,
+# nothing points outside the tree.
+add_executable(beams_repository_tests repository_test.cpp)
+target_compile_definitions(beams_repository_tests PRIVATE BEAMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(beams_repository_tests PRIVATE GTest::gtest_main beams_warnings)
+gtest_discover_tests(beams_repository_tests DISCOVERY_TIMEOUT 60)
+
 add_executable(beams_engine_tests
   engine_code_design_test.cpp
   engine_enum_names_test.cpp
@@ -37,6 +44,7 @@ add_executable(beams_engine_tests
   engine_pose_test.cpp
   engine_precision_map_test.cpp
   engine_rng_test.cpp
+  engine_scene_check_test.cpp
   engine_scene_test.cpp
   engine_simulate_test.cpp
   engine_statistics_test.cpp
@@ -57,6 +65,7 @@ add_executable(beams_cli_tests
   workbench_interrupt_test.cpp
   workbench_positioning_cli_test.cpp
   workbench_progress_test.cpp
+  workbench_scene_check_cli_test.cpp
   workbench_study_cli_test.cpp
   workbench_track_cli_test.cpp
 )
@@ -72,12 +81,14 @@ add_executable(beams_render_tests
   workbench_render_chart_test.cpp
   workbench_render_cli_test.cpp
   workbench_render_colour_map_test.cpp
+  workbench_render_compare_test.cpp
   workbench_render_draw_test.cpp
   workbench_render_image_test.cpp
   workbench_render_layers_test.cpp
   workbench_render_scene_render_test.cpp
   workbench_render_snapshot_test.cpp
   workbench_render_snapshots_test.cpp
+  workbench_snapshot_suite_cli_test.cpp
 )
 target_compile_definitions(beams_render_tests PRIVATE BEAMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BEAMS_BINARY_DIR="${PROJECT_BINARY_DIR}" BEAMS_EXE="$<TARGET_FILE:beams>")
@@ -93,6 +104,7 @@ add_executable(beams_tune_tests
   workbench_tune_scene_patch_test.cpp
   workbench_tune_script_test.cpp
   workbench_tune_session_test.cpp
+  workbench_tune_state_test.cpp
   workbench_watch_test.cpp
 )
 target_compile_definitions(beams_tune_tests PRIVATE BEAMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" BEAMS_EXE="$<TARGET_FILE:beams>")

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -20,6 +21,7 @@
 #include "engine/onboard/units.h"
 #include "workbench/cli_common.h"
 #include "workbench/commands.h"
+#include "workbench/progress.h"
 #include "workbench/triangulate_batch.h"
 
 namespace beams::cli {
@@ -197,6 +199,14 @@ int RunSingle(const TriangulateOptions& opt, const std::vector<Eigen::Vector2d>&
     if (!std::isfinite(opt.bearings_deg[i]))
       throw InputError("--bearing #" + std::to_string(i + 1) + ": expected a finite angle in degrees, found " +
                        FormatSignificant(opt.bearings_deg[i]));
+  // bearings given in radians: every one within 2 pi in absolute value.
+  const bool radians = std::all_of(opt.bearings_deg.begin(), opt.bearings_deg.end(), [](double b) { return std::abs(b) <= kTwoPi; });
+  if (radians && !Quiet())
+    std::fprintf(stderr, "beams: warning: --bearing: every bearing is within [-2 pi, 2 pi] (largest %s): these look like "
+                 "radians, and --bearing takes degrees\n",
+                 FormatSignificant(std::abs(*std::max_element(opt.bearings_deg.begin(), opt.bearings_deg.end(),
+                                                               [](double a, double b) { return std::abs(a) < std::abs(b); })))
+                     .c_str());
   const Solver solver(opt);
   std::vector<BearingObservation> obs;
   solver.Observations(beacons, opt.bearings_deg, &obs);

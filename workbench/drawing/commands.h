@@ -6,6 +6,9 @@
 namespace beams::cli {
 
 int RunRender(const RenderCommand& command);
+void RenderImage(const RenderCommand& command, render::RgbaImage* image);
+std::string RendererVersionsOrThrow();
+int RenderPng(const RenderCommand& command, std::string* png);
 int RunTune(const TuneCommand& command);
 
 }  // namespace beams::cli

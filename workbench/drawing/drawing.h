@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "workbench/render/chart.h"
+#include "workbench/render/image.h"
 
 namespace beams::cli {
 
@@ -35,7 +36,13 @@ struct RenderCommand {
   std::string heatmap_range;     // "MIN_MM,MAX_MM", empty: the scene's, else from each map
   bool transparent = false;      // leave the background transparent
   std::string compare_path;      // a second scene: both placements and their difference
+  bool quiet = false;            // no "wrote" line on stdout (a caller that reports itself)
 };
+
+// the window sizes `beams tune` accepts (the same as workbench/tune/script.h, checked there).
+inline constexpr int kTuneMinWidthPx = 800;
+inline constexpr int kTuneMinHeightPx = 560;
+inline constexpr int kTuneMaxPx = 4096;
 
 // `beams tune` (cmd_tune.cpp).
 struct TuneCommand {
@@ -54,6 +61,13 @@ struct DrawingModule {
   int abi = 0;
   size_t sizes[3] = {0, 0, 0};
   int (*render)(const RenderCommand&) = nullptr;
+  // the image `render` would write for a scene (no frames, no comparison), in memory.
+  void (*render_image)(const RenderCommand&, render::RgbaImage* image) = nullptr;
+  // render::RendererVersions: what turns scenes into pixels, one "name version" a line.
+  std::string (*renderer_versions)() = nullptr;
+  // `beams render`'s single image as PNG bytes in *png, no file and no message (out_path and
+  // frames_dir unused; the Python module's beams.render).
+  int (*render_png)(const RenderCommand&, std::string* png) = nullptr;
   int (*tune)(const TuneCommand&) = nullptr;
   // a chart to PNG, atomically (render::RenderChartPng).
   bool (*chart_png)(const render::ChartDef&, const std::string& path, int width_px, int height_px,
@@ -61,13 +75,16 @@ struct DrawingModule {
 };
 
 // raised whenever an entry point or one of the structs above changes.
-inline constexpr int kDrawingAbi = 2;
+inline constexpr int kDrawingAbi = 3;
 inline constexpr size_t kDrawingSizes[3] = {sizeof(RenderCommand), sizeof(TuneCommand), sizeof(render::ChartDef)};
 
 // the module, opened on first use: $BEAMS_DRAWING_MODULE if set, else libbeams_draw.so next
 // to the `beams` executable (the build tree), else in its installed place relative to it
 // (../lib/beams/ under the install prefix). Throws RuntimeFailure naming every place tried.
 const DrawingModule& Drawing();
+// a host other than `beams` (the Python module) names the files to try instead of the
+// executable's places, before its first Drawing(); $BEAMS_DRAWING_MODULE still comes first.
+void SetDrawingModuleCandidates(std::vector<std::string> paths);
 
 }  // namespace beams::cli
 

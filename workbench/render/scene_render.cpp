@@ -15,11 +15,12 @@
 #include "workbench/render/draw.h"
 #include "workbench/render/motion_layers.h"
 #include "workbench/render/offscreen.h"
+#include "workbench/render/scene_parts.h"
 #include "workbench/render/style.h"
 
 namespace beams::render {
 
-namespace {
+namespace parts {
 
 using Eigen::Vector2d;
 
@@ -28,8 +29,6 @@ constexpr double kZTable = 0.000, kZHeat = 0.001, kZGrid = 0.002, kZBorder = 0.0
                  kZWindow = 0.005, kZRay = 0.006, kZRobot = 0.007, kZEllipse = 0.008, kZBeacon = 0.009,
                  kZFrame = 0.010;
 
-constexpr Rgb kHall{0.925, 0.925, 0.918};
-constexpr Rgb kTableFill{0.976, 0.965, 0.937};
 constexpr Rgb kGridMinor{0.886, 0.867, 0.816};
 constexpr Rgb kGridMajor{0.776, 0.749, 0.671};
 constexpr Rgb kRobotColour{0.20, 0.32, 0.55};
@@ -38,40 +37,11 @@ constexpr Rgb kTrueRay{0.15, 0.15, 0.15};
 constexpr Rgb kRejected{0.80, 0.10, 0.10};
 constexpr Rgb kEllipseColour{0.78, 0.08, 0.28};
 constexpr Rgb kScatter{0.10, 0.10, 0.10};
-constexpr Rgb kNoFix{0.62, 0.62, 0.62};
-constexpr Rgb kPanel{0.97, 0.97, 0.97};
-constexpr Rgb kFrameInk{0.30, 0.30, 0.33};
 
 Vector2d Dir(double a) { return {std::cos(a), std::sin(a)}; }
 
 std::string Fmt(const char* f, double v) { return FormatPrintf(f, v); }
 
-
-// the pixel sizes of one image: fonts and marks scale with the image, 1 at 1600 x 1100,
-// more slowly than the image itself so that small images keep readable text (8 px at least).
-struct Metrics {
-  double s = 1.0;
-  int title = 24, body = 15, small = 13, label = 14;
-  int title_h = 64, caption_h = 54, pad = 14;
-  double beacon_px = 8.0;
-  explicit Metrics(int w, int h) {
-    const double k = std::min(w / 1600.0, h / 1100.0);
-    s = std::clamp(0.4 + 0.6 * k, 0.6, 1.6);
-    auto px = [&](double v) { return static_cast<int>(std::lround(v * s)); };
-    title = px(24);
-    body = px(15);
-    small = px(13);
-    label = px(14);
-    title_h = px(64);
-    caption_h = px(54);
-    pad = px(14);
-    beacon_px = 8.0 * s;
-  }
-};
-
-// `text` in lines no wider than `width_px` in `style`, existing line breaks kept: broken
-// between fields ("   " separates the caption's) where it can, else between words; a word
-// wider than that gets a line of its own.
 std::string Wrap(const std::string& text, const TextStyle& style, double width_px) {
   auto fits = [&](const std::string& line) { return TextSize(line, style).x() <= width_px; };
   // greedy: pieces joined by `sep` while the line fits.
@@ -113,17 +83,6 @@ struct Inset {
   Vector2d centre_m{0.0, 0.0};
   double half_m = 0.01;  // half the side of the square region shown
   PixelRect rect;
-};
-
-struct Ctx {
-  const SceneFrame& frame;
-  const RenderOptions& options;
-  const Metrics& m;
-  double heat_lo = 0.0, heat_hi = 1.0;
-  bool heat_log = false;
-  bool heat_fixed = false;
-  bool inset = false;  // drawing into an inset: no labels, thinner context
-  int legend_px = 13;  // legend font (the small font, smaller when the panel is narrow)
 };
 
 Rgb BeaconColour(int b) { return PaletteColour(b); }
@@ -477,13 +436,14 @@ std::string ColourBarNote(const Ctx& c) {
          " mm (" + Fmt("%g", c.frame.map.cell_m * 1e3) + " mm cells)\n" + scale;
 }
 
-// a horizontal colour bar with its title and ticks; returns the y below it.
-double DrawColourBar(View& page, const Ctx& c, double x, double y, double w) {
+double DrawBar(View& page, const Ctx& c, double x, double y, double w, const std::string& title,
+               const std::function<Rgb(double)>& colour_at, const std::vector<std::pair<double, std::string>>& ticks,
+               const std::string& note_text) {
   TextStyle head;
   head.size_px = c.m.body;
   head.bold = true;
   head.v = VAlign::kTop;
-  page.TextPx("1-sigma position error (mm)", x, y, head);
+  page.TextPx(title, x, y, head);
   y -= 26 * c.m.s;
   const double h = 18 * c.m.s;
   const int n = 128;
@@ -493,7 +453,7 @@ double DrawColourBar(View& page, const Ctx& c, double x, double y, double w) {
     const double t0 = static_cast<double>(i) / n, t1 = static_cast<double>(i + 1) / n;
     lo.push_back({x + t0 * w, y - h});
     hi.push_back({x + t1 * w, y});
-    col.push_back(MapColourAt((t0 + t1) / 2));
+    col.push_back(colour_at((t0 + t1) / 2));
   }
   page.Cells(lo, hi, col, 0.5);
   page.Line({{x, y - h}, {x + w, y - h}, {x + w, y}, {x, y}}, kInk, 1.0, 0.6, 0.0, true);
@@ -501,20 +461,27 @@ double DrawColourBar(View& page, const Ctx& c, double x, double y, double w) {
   ts.size_px = c.m.small;
   ts.h = HAlign::kCentre;
   ts.v = VAlign::kTop;
-  for (double t : MapTicks(c.heat_lo, c.heat_hi, c.heat_log)) {
-    const double f = MapFraction(t, c.heat_lo, c.heat_hi, c.heat_log);
+  for (const auto& [f, label] : ticks) {
     const double px = x + f * w;
     page.Line({{px, y - h}, {px, y - h - 5 * c.m.s}}, kInk, 1.0, 0.6);
-    page.TextPx(Fmt("%g", t), px, y - h - 7 * c.m.s, ts);
+    page.TextPx(label, px, y - h - 7 * c.m.s, ts);
   }
   y -= h + 26 * c.m.s;
   TextStyle note;
   note.size_px = c.legend_px;
   note.colour = kMutedInk;
   note.v = VAlign::kTop;
-  const std::string text = Wrap(ColourBarNote(c), note, w);
+  const std::string text = Wrap(note_text, note, w);
   page.TextPx(text, x, y, note);
   return y - TextSize(text, note).y() - 10 * c.m.s;
+}
+
+// the heatmap's colour bar (viridis, the map's scale) with its summary; returns the y below it.
+double DrawColourBar(View& page, const Ctx& c, double x, double y, double w) {
+  std::vector<std::pair<double, std::string>> ticks;
+  for (double t : MapTicks(c.heat_lo, c.heat_hi, c.heat_log))
+    ticks.emplace_back(MapFraction(t, c.heat_lo, c.heat_hi, c.heat_log), Fmt("%g", t));
+  return DrawBar(page, c, x, y, w, "1-sigma position error (mm)", MapColourAt, ticks, ColourBarNote(c));
 }
 
 // the insets worth showing: robot 0's ellipse and scatter, the beacon whose window or
@@ -619,7 +586,38 @@ std::string CaptionText(const SceneFrame& f) {
   return line1 + "\n" + line2;
 }
 
-}  // namespace
+Bands LayoutBands(const Metrics& m, int width_px, const std::string& title, const std::string& description,
+                  const std::string& caption) {
+  Bands b;
+  b.title = title;
+  b.title_style.size_px = m.title;
+  b.title_style.bold = true;
+  b.title_style.v = VAlign::kCentre;
+  b.description_style.size_px = m.body;
+  b.description_style.colour = kMutedInk;
+  b.description_style.v = VAlign::kCentre;
+  b.caption_style.size_px = m.small;
+  b.caption_style.colour = kMutedInk;
+  b.caption_style.v = VAlign::kCentre;
+  b.description_x = m.pad + TextSize(title, b.title_style).x() + 18 * m.s;
+  b.description = Wrap(description, b.description_style, width_px - b.description_x - m.pad);
+  b.caption = Wrap(caption, b.caption_style, width_px - 2.0 * m.pad);
+  b.title_h = std::max(m.title_h, static_cast<int>(std::lround(TextSize(b.description, b.description_style).y() + 30 * m.s)));
+  b.caption_h = std::max(m.caption_h, static_cast<int>(std::lround(TextSize(b.caption, b.caption_style).y() + 24 * m.s)));
+  return b;
+}
+
+void DrawBands(View& page, const Metrics& m, int height_px, const Bands& b) {
+  page.TextPx(b.title, m.pad, height_px - 0.5 * b.title_h, b.title_style);
+  if (!b.description.empty()) page.TextPx(b.description, b.description_x, height_px - 0.5 * b.title_h, b.description_style);
+  page.TextPx(b.caption, m.pad, 0.5 * b.caption_h, b.caption_style);
+}
+
+}  // namespace parts
+
+using namespace parts;
+
+std::string WrapText(const std::string& text, const TextStyle& style, double width_px) { return Wrap(text, style, width_px); }
 
 bool HeatmapRange::Validate(std::string* why) const {
   if (!set || (std::isfinite(min_mm) && std::isfinite(max_mm) && min_mm >= 0.0 && max_mm > min_mm)) return true;
@@ -627,7 +625,9 @@ bool HeatmapRange::Validate(std::string* why) const {
   return false;
 }
 
-HeatScale ChooseHeatScale(const PrecisionMap& map, const HeatmapRange& range) {
+HeatScale ChooseHeatScale(const PrecisionMap& map, const HeatmapRange& range) { return ChooseHeatScale({&map}, range); }
+
+HeatScale ChooseHeatScale(const std::vector<const PrecisionMap*>& maps, const HeatmapRange& range) {
   HeatScale h;
   if (range.set) {
     h.lo_mm = range.min_mm;
@@ -636,12 +636,15 @@ HeatScale ChooseHeatScale(const PrecisionMap& map, const HeatmapRange& range) {
     h.fixed = true;
     return h;
   }
-  double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
-  for (double v : map.values_mm)
-    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+  double lo = std::numeric_limits<double>::infinity(), hi = 0.0, p95 = 0.0;
+  for (const PrecisionMap* map : maps) {
+    for (double v : map->values_mm)
+      if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+    if (map->summary.p95_mm > p95) p95 = map->summary.p95_mm;
+  }
   if (!(hi > 0)) lo = 0.1, hi = 1.0;
   // near-singular cells would stretch the scale: it saturates at 4x the 95th percentile.
-  if (map.summary.p95_mm > 0) hi = std::min(hi, 4.0 * map.summary.p95_mm);
+  if (p95 > 0) hi = std::min(hi, 4.0 * p95);
   ChooseMapRange(lo, hi, &h.lo_mm, &h.hi_mm, &h.log);
   return h;
 }
@@ -709,26 +712,10 @@ bool SceneRenderer::Compose(const SceneFrame& frame, const RenderOptions& option
   std::string note;
 
   // title and caption: wrapped to the width, their bands as tall as their lines.
-  TextStyle title_style;
-  title_style.size_px = m.title;
-  title_style.bold = true;
-  title_style.v = VAlign::kCentre;
-  TextStyle desc_style;
-  desc_style.size_px = m.body;
-  desc_style.colour = kMutedInk;
-  desc_style.v = VAlign::kCentre;
-  TextStyle cap_style;
-  cap_style.size_px = m.small;
-  cap_style.colour = kMutedInk;
-  cap_style.v = VAlign::kCentre;
-  const double name_w = TextSize(s.name, title_style).x(), desc_x = m.pad + name_w + 18 * m.s;
-  const std::string description = Wrap(s.description, desc_style, W - desc_x - m.pad);
-  const std::string caption = Wrap(CaptionText(frame), cap_style, W - 2.0 * m.pad);
+  const Bands bands = LayoutBands(m, W, s.name, s.description, CaptionText(frame));
   const bool captions = L.has(Layer::kCaption);
-  const int title_h =
-      captions ? std::max(m.title_h, static_cast<int>(std::lround(TextSize(description, desc_style).y() + 30 * m.s))) : 0;
-  const int caption_h =
-      captions ? std::max(m.caption_h, static_cast<int>(std::lround(TextSize(caption, cap_style).y() + 24 * m.s))) : 0;
+  const int title_h = captions ? bands.title_h : 0;
+  const int caption_h = captions ? bands.caption_h : 0;
 
   // the side panel: as wide as the legend needs (a quarter of the image at least, up to
   // 36 %), the legend's font smaller when even that is too narrow; left out when the table
@@ -768,11 +755,7 @@ bool SceneRenderer::Compose(const SceneFrame& frame, const RenderOptions& option
   DrawWorld(world, c);
   DrawScaleBar(world, c, kInk);
 
-  if (captions) {
-    page.TextPx(s.name, m.pad, H - 0.5 * title_h, title_style);
-    if (!description.empty()) page.TextPx(description, desc_x, H - 0.5 * title_h, desc_style);
-    page.TextPx(caption, m.pad, 0.5 * caption_h, cap_style);
-  }
+  if (captions) DrawBands(page, m, H, bands);
 
   // the side panel: legend, colour bar, insets.
   std::vector<Inset> insets;

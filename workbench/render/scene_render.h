@@ -40,6 +40,14 @@ struct HeatScale {
   bool fixed = false;  // from a HeatmapRange
 };
 HeatScale ChooseHeatScale(const PrecisionMap& map, const HeatmapRange& range);
+// one scale for several maps (figures that compare them): `range` when it is set, else the
+// range around all their values, saturating at 4x the largest 95th percentile.
+HeatScale ChooseHeatScale(const std::vector<const PrecisionMap*>& maps, const HeatmapRange& range);
+
+struct TextStyle;  // workbench/render/draw.h
+// `text` in lines no wider than `width_px` (the captions' wrapping: between fields "   ",
+// else between words; line breaks kept).
+std::string WrapText(const std::string& text, const TextStyle& style, double width_px);
 
 struct RenderOptions {
   int width_px = 1600;
