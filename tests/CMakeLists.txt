@@ -50,6 +50,7 @@ target_link_libraries(beams_engine_tests PRIVATE beams::engine GTest::gtest_main
 gtest_discover_tests(beams_engine_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(beams_cli_tests
+  workbench_cli_contract_test.cpp
   workbench_cli_test.cpp
   workbench_determinism_test.cpp
   workbench_drawing_loader_test.cpp

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/onboard/units.h"
@@ -73,7 +74,53 @@ SceneDef CandidateScene() {
   return s;
 }
 
-TEST(Placement, OptimiserNeverWorseAndFeasible) {
+// brute force over every n-subset of the candidates, scored on `grid_m`: the lowest
+// feasible objective and its placement.
+struct BruteForce {
+  double objective_mm = INFINITY;
+  std::vector<std::vector<Eigen::Vector2d>> best_m;  // every placement that reaches it
+  int feasible = 0;
+};
+BruteForce BruteForceCandidates(const SceneDef& s, int n, PlacementObjective objective, double grid_m) {
+  BruteForce b;
+  const std::vector<Eigen::Vector2d>& c = s.placement.candidates_m;
+  std::vector<bool> pick(c.size(), false);
+  std::fill(pick.begin(), pick.begin() + n, true);
+  std::vector<std::pair<double, std::vector<Eigen::Vector2d>>> scored;
+  do {
+    std::vector<Eigen::Vector2d> x;
+    for (size_t i = 0; i < c.size(); ++i)
+      if (pick[i]) x.push_back(c[i]);
+    const PlacementScore score = ScorePlacement(WithBeacons(s, x), x, objective, grid_m);
+    if (!score.feasible) continue;
+    ++b.feasible;
+    b.objective_mm = std::min(b.objective_mm, score.objective_mm);
+    scored.emplace_back(score.objective_mm, x);
+  } while (std::prev_permutation(pick.begin(), pick.end()));
+  // mirror-image placements tie up to rounding.
+  for (const auto& [mm, x] : scored)
+    if (mm <= b.objective_mm + 1e-9) b.best_m.push_back(x);
+  return b;
+}
+
+// the same placement, in any order.
+bool SamePlacement(std::vector<Eigen::Vector2d> a, std::vector<Eigen::Vector2d> b) {
+  const auto less = [](const Eigen::Vector2d& p, const Eigen::Vector2d& q) {
+    return p.x() < q.x() || (p.x() == q.x() && p.y() < q.y());
+  };
+  std::sort(a.begin(), a.end(), less);
+  std::sort(b.begin(), b.end(), less);
+  return a == b;
+}
+
+// one of the placements, in any order.
+bool OneOf(const std::vector<Eigen::Vector2d>& a, const std::vector<std::vector<Eigen::Vector2d>>& list) {
+  for (const auto& b : list)
+    if (SamePlacement(a, b)) return true;
+  return false;
+}
+
+TEST(Placement, OptimiserFindsTheBruteForceOptimumOfEightCandidates) {
   const SceneDef s = CandidateScene();
   PlacementOptions o;
   o.search_grid_m = 0.1;
@@ -82,15 +129,32 @@ TEST(Placement, OptimiserNeverWorseAndFeasible) {
     o.objective = obj;
     const PlacementResult r = OptimizePlacement(s, o);
     ASSERT_EQ(r.status, PlacementStatus::kOk) << r.message;
+    const BruteForce brute = BruteForceCandidates(s, 3, obj, o.final_grid_m);
+    ASSERT_GT(brute.feasible, 0);
     EXPECT_TRUE(r.best.feasible);
-    EXPECT_LE(r.best.objective_mm, r.start.objective_mm);
+    EXPECT_TRUE(OneOf(r.best_m, brute.best_m)) << ToString(obj);
+    EXPECT_NEAR(r.best.objective_mm, brute.objective_mm, 1e-9) << ToString(obj);
     EXPECT_GE(r.best.min_visible, 3);
     EXPECT_GE(r.best.min_separation_margin_rad, 0.0);
-    ASSERT_EQ(r.best_m.size(), 3u);
     for (const Eigen::Vector2d& p : r.best_m) EXPECT_TRUE(InRegion(s, s.placement, p));
     // the optimum's own score, recomputed.
     EXPECT_DOUBLE_EQ(ScorePlacement(s, r.best_m, obj, 0.05).objective_mm, r.best.objective_mm);
   }
+}
+
+TEST(Placement, OptimiserLeavesTheSingularStartOfTheDefaultScene) {
+  // the default beacons' circle crosses the table: their worst case is the singular cap,
+  // 1000 mm; the brute-force optimum of the eight candidates is an order of magnitude better.
+  const SceneDef s = CandidateScene();
+  PlacementOptions o;
+  o.objective = PlacementObjective::kMax;
+  o.search_grid_m = 0.1;
+  o.final_grid_m = 0.05;
+  const PlacementResult r = OptimizePlacement(s, o);
+  ASSERT_EQ(r.status, PlacementStatus::kOk) << r.message;
+  EXPECT_DOUBLE_EQ(r.start.objective_mm, 1e3 * s.positioning.singular_sigma_m);
+  EXPECT_FALSE(SamePlacement(r.best_m, r.start_m));
+  EXPECT_LT(r.best.objective_mm, 0.2 * r.start.objective_mm);
 }
 
 TEST(Placement, ProgressCountsStartsAndCanStopTheSearch) {
@@ -134,14 +198,15 @@ TEST(Placement, CollisionMarginKeepsPairsApart) {
   ASSERT_EQ(kept.status, PlacementStatus::kOk) << kept.message;
   EXPECT_TRUE(kept.best.feasible) << kept.best.violation;
   EXPECT_GE(kept.best.min_separation_margin_rad, DegToRad(1.0));
-  EXPECT_LE(kept.best.objective_mm, kept.start.objective_mm);
+  // the default placement's p95 is 27.7 mm; the optimum with the margin 8.5 mm (8.2 without).
+  EXPECT_LT(kept.best.objective_mm, 0.5 * kept.start.objective_mm);
   // a placement under the margin is reported as such.
   const PlacementScore tight = ScorePlacement(s, free.best_m, o.objective, 0.05, DegToRad(30.0));
   EXPECT_FALSE(tight.feasible);
   EXPECT_NE(tight.violation.find("collision margin"), std::string::npos) << tight.violation;
 }
 
-TEST(Placement, OptimiserIsDeterministicAndAddsBeacons) {
+TEST(Placement, OptimiserIsDeterministicAndAddsTheBruteForceFourthBeacon) {
   const SceneDef s = CandidateScene();
   PlacementOptions o;
   o.search_grid_m = 0.1;
@@ -152,6 +217,11 @@ TEST(Placement, OptimiserIsDeterministicAndAddsBeacons) {
   EXPECT_EQ(a.best_m, b.best_m);
   EXPECT_EQ(a.best.objective_mm, b.best.objective_mm);
   EXPECT_EQ(a.best_m.size(), 4u);
+  // every 4 of the 8 candidates, brute force.
+  const BruteForce brute = BruteForceCandidates(s, 4, o.objective, o.final_grid_m);
+  EXPECT_TRUE(OneOf(a.best_m, brute.best_m));
+  EXPECT_NEAR(a.best.objective_mm, brute.objective_mm, 1e-9);
+  EXPECT_LT(a.best.objective_mm, a.start.objective_mm);
   const SceneDef placed = WithBeacons(s, a.best_m);
   ASSERT_EQ(placed.beacons.size(), 4u);
   EXPECT_EQ(placed.beacons[3].code_index, 4);

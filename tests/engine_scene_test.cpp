@@ -59,15 +59,123 @@ TEST(Scene, TheEurobotFileMatchesTheBuiltInDefault) {
   EXPECT_NEAR(d.beacons[2].pos_m.y(), 1.0, kTolerance);
 }
 
-TEST(Scene, RoundTripsThroughJson) {
-  SceneDef s = DefaultScene();
-  s.beacons[1].drift_ppm = 12.5;
-  s.beacons[2].code = *NamedCode("C5b");
-  s.beacons[2].code_index = 0;
-  s.sensor.receiver.agc = false;
-  const SceneLoadResult r = ParseScene(SceneToJson(s), "round.json");
+// a scene with a non-default value in every section, written by hand; every value is
+// checked in SI after reading it, and again after writing the scene out and reading that
+// back (a field the writer forgot would come back at its default).
+const char* kEveryField = R"({"name": "every", "description": "one line", "seed": 42,
+  "table": {"width_m": 2.5, "height_m": 1.5},
+  "sensor": {"timer_hz": 500000, "steps_per_turn": 50000, "bit_us": 40, "code_family_size": 6,
+    "separation_bits": 5, "bit_tolerance": 0.3, "min_code_hits": 2, "lens_area_mm2": 100,
+    "threshold_nw": 20, "fov_sigma_deg": 1.5, "zero_reference_deg": 10,
+    "receiver": {"and_hypothesis": false, "min_burst_fraction": 0.5, "merge_gaps": false, "min_gap_us": 20,
+                 "natural_noise": false, "edge_jitter": false, "agc": false},
+    "noise": {"rise_sigma_deg": 0.2, "fall_sigma_deg": 0.1, "reference_window_deg": 3, "window_exponent": 1.5,
+              "edge_rise_jitter_us": 0.8, "edge_fall_jitter_us": 0.4},
+    "agc": {"rise_delay_us": 100, "fall_delay_us": 120, "reference_window_deg": 4, "window_exponent": 0.5}},
+  "beacons": [{"name": "A", "x_m": -0.1, "y_m": -0.1, "code": 1, "power_mw": 50, "drift_ppm": 12.5},
+              {"name": "B", "x_m": -0.1, "y_m": 1.6, "code": 2},
+              {"name": "C", "x_m": 2.6, "y_m": 0.75, "code": "C5b"}],
+  "robots": [{"name": "r", "x_m": 1, "y_m": 0.5, "heading_deg": 30, "radius_m": 0.2,
+              "odometry": {"rate_hz": 50, "distance_sigma_mm_per_sqrt_m": 4, "yaw_sigma_deg_per_sqrt_rad": 1,
+                           "yaw_sigma_deg_per_sqrt_m": 0.5, "scale_error": 0.01, "yaw_scale_error": -0.02,
+                           "slip_rate_hz": 0.5, "slip_distance_mm": 20, "slip_yaw_deg": 3}}],
+  "reflectors": [{"name": "edge", "x1_m": 0, "y1_m": 0, "x2_m": 2.5, "y2_m": 0, "reflectivity": 0.4}],
+  "ir_sources": [{"name": "lamp", "x_m": 2.6, "y_m": -0.1, "power_mw": 30, "burst_rate_hz": 10000,
+                  "burst_min_us": 20, "burst_max_us": 150}],
+  "tracking": {"duration_s": 12, "rotating_deg_s": 45, "bearing_floor_deg": 0.2, "ekf_gate_sigma": 5,
+               "ekf_initial_sigma_mm": 15, "ekf_initial_heading_deg": 2, "ekf_reset_after": 4}})";
+
+void ExpectEveryField(const SceneDef& s) {
+  EXPECT_EQ(s.name, "every");
+  EXPECT_EQ(s.description, "one line");
+  EXPECT_EQ(s.seed, 42u);
+  EXPECT_NEAR(s.table.width_m, 2.5, kTolerance);
+  EXPECT_NEAR(s.table.height_m, 1.5, kTolerance);
+  const SensorDef& n = s.sensor;
+  EXPECT_EQ(n.timer_hz, 500000.0);
+  EXPECT_EQ(n.steps_per_turn, 50000);
+  EXPECT_NEAR(n.bit_s, 40e-6, kTolerance);
+  EXPECT_EQ(n.code_family_size, 6);
+  EXPECT_EQ(n.separation_bits, 5.0);
+  EXPECT_NEAR(n.bit_tolerance, 0.3, kTolerance);
+  EXPECT_EQ(n.min_code_hits, 2);
+  EXPECT_FALSE(n.receiver.and_hypothesis);
+  EXPECT_NEAR(n.receiver.min_burst_fraction, 0.5, kTolerance);
+  EXPECT_FALSE(n.receiver.merge_gaps);
+  EXPECT_NEAR(n.receiver.min_gap_s, 20e-6, kTolerance);
+  EXPECT_FALSE(n.receiver.natural_noise);
+  EXPECT_FALSE(n.receiver.edge_jitter);
+  EXPECT_FALSE(n.receiver.agc);
+  EXPECT_NEAR(n.noise.rise_sigma_rad, DegToRad(0.2), kTolerance);
+  EXPECT_NEAR(n.noise.fall_sigma_rad, DegToRad(0.1), kTolerance);
+  EXPECT_NEAR(n.noise.reference_window_rad, DegToRad(3.0), kTolerance);
+  EXPECT_NEAR(n.noise.window_exponent, 1.5, kTolerance);
+  EXPECT_NEAR(n.noise.edge_rise_jitter_s, 0.8e-6, kTolerance);
+  EXPECT_NEAR(n.noise.edge_fall_jitter_s, 0.4e-6, kTolerance);
+  EXPECT_NEAR(n.agc.rise_delay_s, 100e-6, kTolerance);
+  EXPECT_NEAR(n.agc.fall_delay_s, 120e-6, kTolerance);
+  EXPECT_NEAR(n.agc.reference_window_rad, DegToRad(4.0), kTolerance);
+  EXPECT_NEAR(n.agc.window_exponent, 0.5, kTolerance);
+  ASSERT_EQ(s.beacons.size(), 3u);
+  EXPECT_EQ(s.beacons[0].name, "A");
+  EXPECT_NEAR(s.beacons[0].power_w, 0.05, kTolerance);
+  EXPECT_NEAR(s.beacons[0].drift_ppm, 12.5, kTolerance);
+  EXPECT_NEAR(s.beacons[1].drift_ppm, 0.0, kTolerance);
+  EXPECT_NEAR((s.beacons[2].pos_m - Eigen::Vector2d(2.6, 0.75)).norm(), 0.0, kTolerance);
+  EXPECT_EQ(s.beacons[2].code_index, 0);
+  EXPECT_EQ(BitString(s.beacons[2].code), BitString(*NamedCode("C5b")));
+  ASSERT_EQ(s.robots.size(), 1u);
+  const RobotDef& r = s.robots[0];
+  EXPECT_NEAR(r.pose.heading_rad, DegToRad(30.0), kTolerance);
+  EXPECT_NEAR(r.radius_m, 0.2, kTolerance);
+  const OdometryDef& o = r.odometry;
+  EXPECT_NEAR(o.rate_hz, 50.0, kTolerance);
+  EXPECT_NEAR(o.distance_sigma_m_per_sqrt_m, 0.004, kTolerance);
+  EXPECT_NEAR(o.yaw_sigma_rad_per_sqrt_rad, DegToRad(1.0), kTolerance);
+  EXPECT_NEAR(o.yaw_sigma_rad_per_sqrt_m, DegToRad(0.5), kTolerance);
+  EXPECT_NEAR(o.scale_error, 0.01, kTolerance);
+  EXPECT_NEAR(o.yaw_scale_error, -0.02, kTolerance);
+  EXPECT_NEAR(o.slip_rate_hz, 0.5, kTolerance);
+  EXPECT_NEAR(o.slip_distance_sigma_m, 0.02, kTolerance);
+  EXPECT_NEAR(o.slip_yaw_sigma_rad, DegToRad(3.0), kTolerance);
+  ASSERT_EQ(s.reflectors.size(), 1u);
+  EXPECT_EQ(s.reflectors[0].name, "edge");
+  EXPECT_NEAR((s.reflectors[0].b_m - Eigen::Vector2d(2.5, 0.0)).norm(), 0.0, kTolerance);
+  EXPECT_NEAR(s.reflectors[0].reflectivity, 0.4, kTolerance);
+  ASSERT_EQ(s.ir_sources.size(), 1u);
+  const IrSourceDef& ir = s.ir_sources[0];
+  EXPECT_EQ(ir.name, "lamp");
+  EXPECT_NEAR((ir.pos_m - Eigen::Vector2d(2.6, -0.1)).norm(), 0.0, kTolerance);
+  EXPECT_NEAR(ir.power_w, 0.03, kTolerance);
+  EXPECT_NEAR(ir.burst_rate_hz, 10000.0, kTolerance);
+  EXPECT_NEAR(ir.burst_min_s, 20e-6, kTolerance);
+  EXPECT_NEAR(ir.burst_max_s, 150e-6, kTolerance);
+  const TrackingDef& t = s.tracking;
+  EXPECT_NEAR(t.duration_s, 12.0, kTolerance);
+  EXPECT_NEAR(t.rotating_rad_per_s, DegToRad(45.0), kTolerance);
+  EXPECT_NEAR(t.ekf.bearing_sigma_floor_rad, DegToRad(0.2), kTolerance);
+  EXPECT_EQ(t.ekf.gate_sigma, 5.0);
+  EXPECT_NEAR(t.ekf.initial_sigma_m, 0.015, kTolerance);
+  EXPECT_NEAR(t.ekf.initial_heading_sigma_rad, DegToRad(2.0), kTolerance);
+  EXPECT_EQ(t.ekf.reset_after, 4);
+}
+
+TEST(Scene, EveryNonDefaultFieldIsReadInSiAndSurvivesAWriteAndARead) {
+  const SceneLoadResult r = ParseScene(kEveryField, "every.json");
   ASSERT_TRUE(r.ok) << r.message;
-  EXPECT_EQ(SceneToJson(r.scene), SceneToJson(s));
+  {
+    SCOPED_TRACE("as read");
+    ExpectEveryField(r.scene);
+  }
+  const std::string written = SceneToJson(r.scene);
+  const SceneLoadResult back = ParseScene(written, "every.json");
+  ASSERT_TRUE(back.ok) << back.message << "\n" << written;
+  {
+    SCOPED_TRACE("written and read back");
+    ExpectEveryField(back.scene);
+  }
+  // writing is idempotent.
+  EXPECT_EQ(SceneToJson(back.scene), written);
 }
 
 TEST(Scene, RenderSectionIsReadStrictlyAndRoundTrips) {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/optics.h"
@@ -100,26 +101,55 @@ TEST(Sweep, AndHypothesisDropsShortBursts) {
     EXPECT_GE(static_cast<double>(edges[i + 1].tick - edges[i].tick), std::floor(min_ticks));
 }
 
-TEST(Sweep, TwoBeaconsOnOneChannelAreOred) {
-  // two beacons 1 deg apart from the robot: their windows overlap into one run of edges.
+// the receiver level at `tick` of an edge stream that starts low.
+int LevelAt(const std::vector<Edge>& edges, int64_t tick) {
+  int level = 0;
+  for (const Edge& e : edges) {
+    if (e.tick > tick) break;
+    level = e.level;
+  }
+  return level;
+}
+
+// the edges of one turn of the ideal receiver with only the beacons in `lit` in range (the
+// others far too weak to be seen, so every beacon keeps its index and its random streams).
+std::vector<Edge> OneTurn(SceneDef s, const std::vector<int>& lit, std::vector<WindowTruth>* truths) {
+  for (size_t k = 0; k < s.beacons.size(); ++k)
+    if (std::find(lit.begin(), lit.end(), static_cast<int>(k)) == lit.end()) s.beacons[k].power_w = 1e-12;
+  Sweep sweep(s, 0);
+  std::vector<Edge> edges;
+  sweep.Turn(s.robots[0].pose, &edges, truths);
+  sweep.Flush(&edges);
+  return edges;
+}
+
+TEST(Sweep, TwoBeaconsOnOneChannelAreOredTickByTick) {
+  // two beacons 1 deg apart from the robot: their windows overlap into one run of edges,
+  // high at every tick where either beacon alone is high and low where both are low.
   SceneDef s = IdealScene();
   s.beacons.resize(2);
   s.robots[0].pose = Pose2{{0.0, 0.0}, 0.0};
   s.beacons[0].pos_m = {2.0, 0.0};
   s.beacons[1].pos_m = {2.0 * std::cos(DegToRad(1.0)), 2.0 * std::sin(DegToRad(1.0))};
-  Sweep sweep(s, 0);
-  std::vector<Edge> edges;
-  std::vector<WindowTruth> truths;
-  sweep.Turn(s.robots[0].pose, &edges, &truths);
-  sweep.Flush(&edges);
+  std::vector<WindowTruth> truths, truths0, truths1;
+  const std::vector<Edge> both = OneTurn(s, {0, 1}, &truths);
+  const std::vector<Edge> first = OneTurn(s, {0}, &truths0);
+  const std::vector<Edge> second = OneTurn(s, {1}, &truths1);
   ASSERT_EQ(truths.size(), 2u);
+  ASSERT_EQ(truths0.size(), 1u);
+  ASSERT_EQ(truths1.size(), 1u);
   const int64_t lo = std::min(truths[0].tick_r, truths[1].tick_r), hi = std::max(truths[0].tick_f, truths[1].tick_f);
-  const double timeout = s.sensor.separation_bits * s.sensor.bit_s * s.sensor.timer_hz;
-  for (size_t i = 2; i < edges.size(); i += 2) {
-    if (edges[i].tick > lo && edges[i].tick < hi) {
-      EXPECT_LT(static_cast<double>(edges[i].tick - edges[i - 1].tick), timeout);
-    }
+  // each beacon is high somewhere the other is not: dropping either changes the OR.
+  int only_first = 0, only_second = 0, mismatches = 0;
+  for (int64_t t = lo - 100; t <= hi + 100; ++t) {
+    const int a = LevelAt(first, t), b = LevelAt(second, t);
+    only_first += a && !b;
+    only_second += b && !a;
+    mismatches += LevelAt(both, t) != (a | b);
   }
+  EXPECT_GT(only_first, 100);
+  EXPECT_GT(only_second, 100);
+  EXPECT_EQ(mismatches, 0);
 }
 
 TEST(Sweep, SameSeedSameEdges) {
@@ -287,8 +317,11 @@ TEST(SweepGhosts, AShinySegmentShowsTheMirrorImage) {
   }
 }
 
-TEST(SweepInterference, AnIrSourceIsNeverDecodedAsABeacon) {
-  // random bursts 10..200 us at 20 kHz while in view: the decoder rejects every window.
+TEST(SweepInterference, AnIrSourceHardlyEverPassesForABeacon) {
+  // random bursts 10..200 us at 20 kHz while in view: the beacon's own window is accepted
+  // every turn, the source's almost never. With this seed one of its 50 windows (turn 5, at
+  // 357.8 deg) happens to hold C1's pattern and is accepted as C1: the decoder has no
+  // defence against a burst train that matches a code.
   SceneDef s = DefaultScene();
   s.beacons.resize(1);
   s.ir_sources.push_back(IrSourceDef{"lamp", {3.1, 1.9}, 0.1, 20000.0, 10e-6, 200e-6});
@@ -300,13 +333,16 @@ TEST(SweepInterference, AnIrSourceIsNeverDecodedAsABeacon) {
   int interference = 0;
   for (const WindowTruth& t : truths) interference += t.kind == WindowKind::kInterference;
   EXPECT_EQ(interference, 50);
-  int accepted_elsewhere = 0;
+  int own = 0, elsewhere = 0;
+  const double bearing_rad = ViewBeacon(s, 0, s.robots[0].pose).bearing_rad;
   for (const Detection& d : DecodeAll(MakeDecoderDef(s), edges)) {
     if (d.status != DetectionStatus::kAccepted) continue;
-    // an accepted window must be the beacon's own (bearing within a degree of it).
-    accepted_elsewhere += std::abs(WrapPi(d.phi_b_rad - ViewBeacon(s, 0, s.robots[0].pose).bearing_rad)) > DegToRad(1.0);
+    // the beacon's own window is within a degree of its bearing.
+    if (std::abs(WrapPi(d.phi_b_rad - bearing_rad)) < DegToRad(1.0)) ++own;
+    else ++elsewhere;
   }
-  EXPECT_LE(accepted_elsewhere, 1);
+  EXPECT_EQ(own, 50);
+  EXPECT_LE(elsewhere, 1);
 }
 
 }  // namespace

@@ -216,19 +216,33 @@ TEST_F(MatchScene, IsAFullMatchOfFourRobots) {
   EXPECT_GT(result_->all.interference_windows, 1000);
 }
 
-TEST_F(MatchScene, EkfBeatsRawTriangulation) {
+// the measured effects on scenes/match.json (seed 7): the EKF's rms position error is
+// 0.0052 of the raw fix's over the match (2.4 mm against 469 mm) and 0.0024-0.0115 per
+// robot; compensation while rotating gives 0.024 of raw in position (13.0 mm against 551 mm)
+// and 0.023 in heading. A few sigma above them: the ratio of two rms over N turns has a
+// relative spread of about 1/sqrt(N) for each (N = 901 turns per robot, 676 rotating),
+// and the per-robot error of the EKF is dominated by few turns; so 2x is allowed.
+constexpr double kEkfOverRaw = 2 * 0.0052;
+constexpr double kEkfOverRawPerRobot = 2 * 0.0115;
+constexpr double kCompensatedOverRawRotating = 2 * 0.024;
+constexpr double kCompensatedOverRawHeadingRotating = 2 * 0.023;
+
+TEST_F(MatchScene, EkfIsTwoHundredTimesBetterThanRawTriangulation) {
   const TrackSummary& a = result_->all;
-  EXPECT_LT(Of(a, TrackMethod::kEkf).rms_position_m, Of(a, TrackMethod::kRaw).rms_position_m);
+  EXPECT_LT(Of(a, TrackMethod::kEkf).rms_position_m, kEkfOverRaw * Of(a, TrackMethod::kRaw).rms_position_m);
   for (const TrackSummary& r : result_->robots)
-    EXPECT_LT(Of(r, TrackMethod::kEkf).rms_position_m, Of(r, TrackMethod::kRaw).rms_position_m) << r.robot;
+    EXPECT_LT(Of(r, TrackMethod::kEkf).rms_position_m, kEkfOverRawPerRobot * Of(r, TrackMethod::kRaw).rms_position_m)
+        << r.robot;
   EXPECT_EQ(Of(a, TrackMethod::kEkf).failures, 0);
 }
 
-TEST_F(MatchScene, CompensationBeatsRawWhileRotating) {
+TEST_F(MatchScene, CompensationIsFortyTimesBetterThanRawWhileRotating) {
   const TrackSummary& a = result_->all;
-  ASSERT_GT(Of(a, TrackMethod::kRaw).rotating_estimates, 100);
-  EXPECT_LT(Of(a, TrackMethod::kCompensated).rms_position_rotating_m, Of(a, TrackMethod::kRaw).rms_position_rotating_m);
-  EXPECT_LT(Of(a, TrackMethod::kCompensated).rms_heading_rotating_rad, Of(a, TrackMethod::kRaw).rms_heading_rotating_rad);
+  ASSERT_GT(Of(a, TrackMethod::kRaw).rotating_estimates, 600);
+  EXPECT_LT(Of(a, TrackMethod::kCompensated).rms_position_rotating_m,
+            kCompensatedOverRawRotating * Of(a, TrackMethod::kRaw).rms_position_rotating_m);
+  EXPECT_LT(Of(a, TrackMethod::kCompensated).rms_heading_rotating_rad,
+            kCompensatedOverRawHeadingRotating * Of(a, TrackMethod::kRaw).rms_heading_rotating_rad);
 }
 
 TEST_F(MatchScene, NoGhostInAPoseWithFourBeaconsInView) {

@@ -50,8 +50,11 @@ TEST(Total, RecoversRandomPosesOnTheTable) {
 }
 
 TEST(Total, RecoversRandomPosesWithRandomBeaconsInAnyOrder) {
+  // 4952 of the 5000 cases pass the gate with this seed.
+  constexpr int kMinChecked = 4900;
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-5.0, 5.0), h(-10.0, 10.0);
+  int checked = 0, refused = 0;
   for (int t = 0; t < 5000; ++t) {
     Beacons b = {Eigen::Vector2d(u(rng), u(rng)), Eigen::Vector2d(u(rng), u(rng)), Eigen::Vector2d(u(rng), u(rng))};
     const Eigen::Vector2d p(u(rng), u(rng));
@@ -61,10 +64,16 @@ TEST(Total, RecoversRandomPosesWithRandomBeaconsInAnyOrder) {
     a[1] += kTwoPi;
     a[2] -= 2.0 * kTwoPi;
     const TotalResult r = Total(b, a);
+    refused += !r.ok();
     if (!r.ok() || r.reliability > 1e2) continue;
+    ++checked;
     EXPECT_NEAR((r.pos_m - p).norm(), 0.0, kPositionTolerance_m);
     EXPECT_LT(HeadingError(r.heading_rad, heading), kHeadingTolerance_rad);
   }
+  // random beacons in a 10 m square: a refusal needs three collinear beacons or a pose on
+  // their circle (measure zero), and 1/|D| > 1e2 m^-2 is rare.
+  EXPECT_EQ(refused, 0);
+  EXPECT_GE(checked, kMinChecked);
 }
 
 // the paper's D from its own formulas (cotangents), for a generic pose.

@@ -27,7 +27,7 @@ long long Done(const std::string& err, const std::string& unit) {
   return std::stoll(m[1]);
 }
 
-TEST(Interrupt, LongStudyLeavesNoPartialFile) {
+TEST(Interrupt, StudyCurvesStoppedBeforeItsCsvWritesNothing) {
   const std::string dir = ScratchDir("interrupt");
   const std::string out = dir + "/curves";
   std::filesystem::create_directories(out);
@@ -42,6 +42,32 @@ TEST(Interrupt, LongStudyLeavesNoPartialFile) {
   EXPECT_NE(err.find("interrupted"), std::string::npos) << err;
   EXPECT_NE(err.find("windows done"), std::string::npos) << err;
   EXPECT_TRUE(std::filesystem::is_empty(out)) << "files left in " << out;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Interrupt, SimulateWithItsCaptureOpenLeavesNoFileNorTemp) {
+  // `simulate --edges` opens its capture (a temporary file) before the first turn; the
+  // interrupt comes only once that temporary file is seen in the folder.
+  const std::string dir = ScratchDir("interrupt-edges");
+  const std::string edges = dir + "/edges.csv";
+  const std::string cmd = "sh -c " +
+      Quote(std::string(BEAMS_EXE) + " simulate " + Quote(SourcePath("scenes/eurobot.json")) +
+            " --turns 100000000 --format csv --edges " + Quote(edges) + " > " + Quote(dir + "/out") + " 2> " +
+            Quote(dir + "/err") + " & pid=$!; i=0; while [ $i -lt 400 ]; do if ls " + Quote(dir) +
+            " | grep -q 'edges.csv.tmp-'; then echo seen > " + Quote(dir + "/seen") +
+            "; break; fi; sleep 0.05; i=$((i+1)); done; sleep 0.5; kill -INT $pid; wait $pid; echo $? > " + Quote(dir + "/rc"));
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  ASSERT_EQ(ReadText(dir + "/seen"), "seen\n") << "the temporary capture never appeared";
+  EXPECT_EQ(ReadText(dir + "/rc"), "130\n");
+  const std::string err = ReadText(dir + "/err");
+  const long long turns = Done(err, "turns");
+  ASSERT_GT(turns, 0) << err;
+  // the partial result: a header and one line per robot-beacon pair per turn done.
+  EXPECT_EQ(static_cast<long long>(Lines(ReadText(dir + "/out")).size()), 1 + 3 * turns);
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    EXPECT_TRUE(name == "out" || name == "err" || name == "rc" || name == "seen") << "left behind: " << name;
+  }
   std::filesystem::remove_all(dir);
 }
 

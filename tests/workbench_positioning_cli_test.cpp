@@ -3,8 +3,13 @@
 // and bad input -> exit 2, one clear message, no output file.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "tests/cli_runner.h"
@@ -13,6 +18,8 @@ namespace beams::testing {
 namespace {
 
 constexpr double kTolerance_m = 1e-9;
+constexpr double kLocateRmsMm = 100.0;
+constexpr double kLocateWorstMm = 100.0;
 
 TEST(PositioningCli, TriangulateThreeFourFive) {
   // robot at the origin heading along y: beacons (3, 0), (0, 4), (-3, 0) at -90, 0, 90 deg.
@@ -71,20 +78,61 @@ TEST(PositioningCli, TriangulateOnTheCircleHasNoFix) {
   EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "on_circle");
 }
 
-TEST(PositioningCli, MapSummaryAndGrid) {
+// the 1-sigma semi-major axis (mm) at p of three bearings of sigma_rad to the beacons b,
+// heading unknown: the position block of sigma^2 (H^T H)^-1, H the bearings' Jacobian in
+// (x, y, heading), by cofactors; the larger eigenvalue of the 2x2 block.
+double SemiMajorMm(const std::vector<std::array<double, 2>>& b, double x, double y, double sigma_rad) {
+  double a[3][3] = {};
+  for (const auto& q : b) {
+    const double dx = q[0] - x, dy = q[1] - y, d2 = dx * dx + dy * dy;
+    const double h[3] = {dy / d2, -dx / d2, -1.0};
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) a[r][c] += h[r] * h[c];
+  }
+  const double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+                     a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+  const double cxx = (a[1][1] * a[2][2] - a[1][2] * a[2][1]) / det;
+  const double cyy = (a[0][0] * a[2][2] - a[0][2] * a[2][0]) / det;
+  const double cxy = -(a[1][0] * a[2][2] - a[1][2] * a[2][0]) / det;
+  const double mid = 0.5 * (cxx + cyy), half = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
+  return 1e3 * sigma_rad * std::sqrt(mid + half);
+}
+
+TEST(PositioningCli, MapCellsMatchTheClosedFormAndTheSummaryTheGrid) {
   const std::string dir = ScratchDir("pos-map");
   const std::string csv = dir + "/map.csv";
-  const CliResult r = RunBeams({"map", SourcePath("scenes/eurobot.json"), "--grid-mm", "50", "-o", csv, "--format", "json"});
+  const CliResult r = RunBeams({"map", SourcePath("scenes/eurobot.json"), "--grid-mm", "50", "--sigma-deg", "0.1", "-o",
+                                csv, "--format", "json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
-  EXPECT_GT(j["mean_mm"].get<double>(), 0.0);
-  EXPECT_GE(j["p95_mm"].get<double>(), j["mean_mm"].get<double>() * 0.5);
-  EXPECT_GE(j["max_mm"].get<double>(), j["p95_mm"].get<double>());
   EXPECT_EQ(j["summary"]["cells"], 60 * 40);
   const std::vector<std::string> lines = Lines(ReadText(csv));
   ASSERT_EQ(lines.size(), 1u + 60u * 40u);
   EXPECT_EQ(lines[0], "i,j,x_m,y_m,semi_major_mm,heading_sigma_deg,flags");
   EXPECT_EQ(lines[1].rfind("0,0,0.025,0.025,", 0), 0u) << lines[1];
+  // every unflagged cell against the closed form; the summary recomputed from the grid.
+  const std::vector<std::array<double, 2>> beacons = {{-0.062, -0.062}, {-0.062, 2.062}, {3.062, 1.0}};
+  const double sigma_rad = 0.1 * M_PI / 180.0;
+  std::vector<double> values;
+  double sum = 0.0;
+  int checked = 0;
+  for (size_t k = 1; k < lines.size(); ++k) {
+    std::istringstream row(lines[k]);
+    std::string f[7];
+    for (std::string& cell : f) std::getline(row, cell, ',');
+    if (std::stoi(f[6]) & 3) continue;  // too few beacons or singular: NaN
+    const double v = std::stod(f[4]);
+    EXPECT_NEAR(v, SemiMajorMm(beacons, std::stod(f[2]), std::stod(f[3]), sigma_rad), 1e-9 * v) << lines[k];
+    values.push_back(v);
+    sum += v;
+    ++checked;
+  }
+  ASSERT_GT(checked, 2000);
+  std::sort(values.begin(), values.end());
+  EXPECT_NEAR(j["mean_mm"].get<double>(), sum / checked, 1e-9 * sum / checked);
+  EXPECT_EQ(j["max_mm"].get<double>(), values.back());
+  // nearest rank.
+  EXPECT_EQ(j["p95_mm"].get<double>(), values[static_cast<size_t>(std::ceil(0.95 * checked)) - 1]);
   std::filesystem::remove_all(dir);
 }
 
@@ -110,38 +158,100 @@ TEST(PositioningCli, MapBadInputLeavesNoFile) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(PositioningCli, LocateJsonLines) {
-  const CliResult r = RunBeams({"locate", SourcePath("scenes/eurobot.json"), "--turns", "3", "--format", "json"});
+TEST(PositioningCli, LocateJsonLinesErrorsWithinTheMeasuredSpread) {
+  const CliResult r = RunBeams({"locate", SourcePath("scenes/eurobot.json"), "--turns", "40", "--format", "json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<std::string> lines = Lines(r.out);
-  ASSERT_GE(lines.size(), 3u);
-  const nlohmann::json j = nlohmann::json::parse(lines[0]);
-  EXPECT_EQ(j["status"], "ok");
-  for (const char* key : {"estimate", "truth", "covariance", "ellipse"}) EXPECT_TRUE(j.contains(key)) << key;
-  // the estimate is within a few millimetres of the truth on the default table.
-  EXPECT_LT(j["error_mm"].get<double>(), 20.0);
-  EXPECT_NEAR(j["truth"]["x_m"].get<double>(), j["estimate"]["x_m"].get<double>(), 0.02);
-  EXPECT_GT(j["ellipse"]["semi_major_mm"].get<double>(), 0.0);
+  ASSERT_EQ(lines.size(), 40u);
+  double sum2 = 0.0, worst = 0.0;
+  for (const std::string& line : lines) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    ASSERT_EQ(j["status"], "ok") << line;
+    for (const char* key : {"estimate", "truth", "covariance", "ellipse"}) EXPECT_TRUE(j.contains(key)) << key;
+    // error_mm is the distance from the estimate to the truth.
+    const double dx = j["truth"]["x_m"].get<double>() - j["estimate"]["x_m"].get<double>();
+    const double dy = j["truth"]["y_m"].get<double>() - j["estimate"]["y_m"].get<double>();
+    const double e = j["error_mm"].get<double>();
+    EXPECT_NEAR(e, 1e3 * std::hypot(dx, dy), 1e-6) << line;
+    EXPECT_GT(j["ellipse"]["semi_major_mm"].get<double>(), 0.0);
+    sum2 += e * e;
+    worst = std::max(worst, e);
+  }
+  std::printf("MEASURE locate rms %.3f worst %.3f\n", std::sqrt(sum2 / 40), worst);
+  EXPECT_LT(std::sqrt(sum2 / 40), kLocateRmsMm);
+  EXPECT_LT(worst, kLocateWorstMm);
 }
 
-TEST(PositioningCli, OptimizeWritesALoadableScene) {
+// the circle through three points crosses the 3 m x 2 m table (the ToTal fix is singular on it).
+bool CircleCrossesTable(const std::array<std::array<double, 2>, 3>& p) {
+  const double ax = p[0][0], ay = p[0][1], bx = p[1][0], by = p[1][1], cx = p[2][0], cy = p[2][1];
+  const double d = 2.0 * (ax * (by - cy) + bx * (cy - ay) + cx * (ay - by));
+  const double ux = ((ax * ax + ay * ay) * (by - cy) + (bx * bx + by * by) * (cy - ay) + (cx * cx + cy * cy) * (ay - by)) / d;
+  const double uy = ((ax * ax + ay * ay) * (cx - bx) + (bx * bx + by * by) * (ax - cx) + (cx * cx + cy * cy) * (bx - ax)) / d;
+  const double radius = std::hypot(ax - ux, ay - uy);
+  const double nearest = std::hypot(std::max({0.0 - ux, 0.0, ux - 3.0}), std::max({0.0 - uy, 0.0, uy - 2.0}));
+  double farthest = 0.0;
+  for (double x : {0.0, 3.0})
+    for (double y : {0.0, 2.0}) farthest = std::max(farthest, std::hypot(x - ux, y - uy));
+  return nearest <= radius && radius <= farthest;
+}
+
+TEST(PositioningCli, OptimizeFindsTheBruteForceOptimumOfSixCandidates) {
   const std::string dir = ScratchDir("pos-opt");
+  const std::vector<std::array<double, 2>> candidates = {{-0.062, -0.062}, {-0.062, 2.062}, {3.062, 1.0},
+                                                         {3.062, 2.062},   {3.062, -0.062}, {1.5, 2.062}};
+  const auto point = [](const std::array<double, 2>& c) {
+    return "{\"x_m\": " + std::to_string(c[0]) + ", \"y_m\": " + std::to_string(c[1]) + "}";
+  };
+  std::string list;
+  for (const auto& c : candidates) list += (list.empty() ? "" : ", ") + point(c);
   const std::string scene = dir + "/cands.json";
-  {
-    std::ofstream(scene) << R"({"beacons": [{"x_m": -0.062, "y_m": -0.062}, {"x_m": -0.062, "y_m": 2.062},)"
-                            R"( {"x_m": 3.062, "y_m": 1.0}], "positioning": {"grid_mm": 50},)"
-                            R"( "placement": {"region": "candidates", "search_grid_mm": 100, "candidates": [)"
-                            R"({"x_m": -0.062, "y_m": -0.062}, {"x_m": -0.062, "y_m": 2.062}, {"x_m": 3.062, "y_m": 1.0},)"
-                            R"( {"x_m": 3.062, "y_m": 2.062}, {"x_m": 3.062, "y_m": -0.062}, {"x_m": 1.5, "y_m": 2.062}]}})";
-  }
+  std::ofstream(scene) << R"({"beacons": [{"x_m": -0.062, "y_m": -0.062}, {"x_m": -0.062, "y_m": 2.062},)"
+                          R"( {"x_m": 3.062, "y_m": 1.0}], "positioning": {"grid_mm": 50},)"
+                          R"( "placement": {"region": "candidates", "search_grid_mm": 100, "candidates": [)" +
+                              list + "]}}";
   const std::string out = dir + "/best.json";
   const CliResult r = RunBeams({"optimize", scene, "--objective", "max", "-o", out, "--format", "json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j["best"]["feasible"].get<bool>());
-  EXPECT_LE(j["best"]["objective_mm"].get<double>(), j["scene_placement"]["objective_mm"].get<double>());
+  // brute force: the worst case of `beams map` for each of the 20 triples on the same grid,
+  // the singular cap (1000 mm) when their circle crosses the table.
+  double best_mm = INFINITY;
+  std::array<std::array<double, 2>, 3> best{};
+  for (size_t a = 0; a < candidates.size(); ++a)
+    for (size_t b = a + 1; b < candidates.size(); ++b)
+      for (size_t c = b + 1; c < candidates.size(); ++c) {
+        const std::array<std::array<double, 2>, 3> t = {candidates[a], candidates[b], candidates[c]};
+        const std::string triple = dir + "/triple.json";
+        std::ofstream(triple) << "{\"beacons\": [" + point(t[0]) + ", " + point(t[1]) + ", " + point(t[2]) + "]}";
+        const CliResult m = RunBeams({"map", triple, "--grid-mm", "50", "--format", "json"});
+        ASSERT_EQ(m.exit_code, 0) << m.err;
+        const nlohmann::json mj = nlohmann::json::parse(m.out);
+        if (mj["summary"]["too_few_cells"] != 0 || mj["summary"]["collision_cells"] != 0) continue;
+        const double worst =
+            CircleCrossesTable(t) || mj["summary"]["singular_cells"] != 0 ? 1000.0 : mj["max_mm"].get<double>();
+        if (worst < best_mm) {
+          best_mm = worst;
+          best = t;
+        }
+      }
+  std::printf("MEASURE optimize start %s best %s brute %.4f\n", j["scene_placement"]["objective_mm"].dump().c_str(),
+              j["best"]["objective_mm"].dump().c_str(), best_mm);
+  EXPECT_NEAR(j["best"]["objective_mm"].get<double>(), best_mm, 1e-9 * best_mm);
+  EXPECT_DOUBLE_EQ(j["scene_placement"]["objective_mm"].get<double>(), 1000.0);
+  // the written scene holds that triple, and `beams map` of it gives the optimum again.
+  const nlohmann::json written = nlohmann::json::parse(ReadText(out));
+  ASSERT_EQ(written["beacons"].size(), 3u);
+  for (const auto& p : best) {
+    bool found = false;
+    for (const auto& w : written["beacons"])
+      found = found || (std::abs(w["x_m"].get<double>() - p[0]) < 1e-9 && std::abs(w["y_m"].get<double>() - p[1]) < 1e-9);
+    EXPECT_TRUE(found) << p[0] << ", " << p[1];
+  }
   const CliResult map = RunBeams({"map", out, "--format", "json"});
   ASSERT_EQ(map.exit_code, 0) << map.err;
+  EXPECT_NEAR(nlohmann::json::parse(map.out)["max_mm"].get<double>(), best_mm, 1e-9 * best_mm);
   std::filesystem::remove_all(dir);
 }
 

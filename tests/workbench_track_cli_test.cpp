@@ -95,18 +95,23 @@ TEST(TrackCli, BadInputExitsWithTwoAndOneMessage) {
   EXPECT_NE(none.err.find("robots"), std::string::npos);
 }
 
-TEST(TrackCli, RenderWritesTheMatchAsNumberedFrames) {
+TEST(TrackCli, RenderWritesTheMatchAsNumberedDistinctFrames) {
   // `beams render --frames` (the motion layers of workbench/render/motion_layers.h): one
   // frame every 1/fps s of the 90 s match, 0..90 s at 0.05 fps = 5 frames.
   const std::string dir = ScratchDir("frames") + "/match";
   const CliResult r = RunBeams({"render", SourcePath("scenes/match.json"), "--frames", dir, "--fps", "0.05", "--size",
                                 "640x440", "--turns", "1"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<std::string> frames;
   for (int k = 0; k < 5; ++k) {
-    const std::string png = ReadText(dir + "/frame_0000" + std::to_string(k) + ".png");
-    ASSERT_GT(png.size(), 8u) << k;
-    EXPECT_EQ(png.substr(1, 3), "PNG") << k;
+    frames.push_back(ReadText(dir + "/frame_0000" + std::to_string(k) + ".png"));
+    ASSERT_GT(frames.back().size(), 8u) << k;
+    EXPECT_EQ(frames.back().substr(1, 3), "PNG") << k;
   }
+  // the robots move between frames: no two frames are the same image (one encoder, so
+  // equal pixels would give equal bytes).
+  for (size_t a = 0; a < frames.size(); ++a)
+    for (size_t b = a + 1; b < frames.size(); ++b) EXPECT_NE(frames[a], frames[b]) << "frames " << a << " and " << b;
   EXPECT_TRUE(ReadText(dir + "/frame_00005.png").empty());
   // a scene whose robots stand still has no run to show.
   const CliResult still = RunBeams({"render", SourcePath("scenes/eurobot.json"), "--frames", dir});

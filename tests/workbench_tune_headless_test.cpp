@@ -170,16 +170,32 @@ TEST_F(TuneHeadless, TwoBeaconsCannotShareACode) {
   EXPECT_EQ(saved["beacons"][0]["code"].get<int>(), 4);
 }
 
-TEST_F(TuneHeadless, SnapshotsAreFramesOfTheWindowSize) {
-  const CliResult r = Run("key h\nsnapshot help.png\nkey h\ndrag robot R1 to 2.0 1.2\nsnapshot moved.png\n");
+// the pixels where two frames of one size differ.
+int DifferingPixels(const render::RgbaImage& a, const render::RgbaImage& b) {
+  int n = 0;
+  for (size_t k = 0; k + 3 < a.rgba.size() && k + 3 < b.rgba.size(); k += 4)
+    n += a.rgba[k] != b.rgba[k] || a.rgba[k + 1] != b.rgba[k + 1] || a.rgba[k + 2] != b.rgba[k + 2];
+  return n;
+}
+
+TEST_F(TuneHeadless, SnapshotsShowWhatTheScriptDid) {
+  const CliResult r = Run(
+      "snapshot base.png\nkey h\nsnapshot help.png\nkey h\nsnapshot back.png\n"
+      "drag robot R1 to 2.0 1.2\nsnapshot moved.png\n");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  render::RgbaImage help, moved;
-  std::string why;
-  ASSERT_TRUE(render::ReadPng(out_ + "/help.png", &help, &why)) << why;
-  ASSERT_TRUE(render::ReadPng(out_ + "/moved.png", &moved, &why)) << why;
-  EXPECT_EQ(help.width, 1024);
-  EXPECT_EQ(help.height, 683);
-  EXPECT_EQ(moved.width, 1024);
+  std::map<std::string, render::RgbaImage> img;
+  for (const char* name : {"base", "help", "back", "moved"}) {
+    std::string why;
+    ASSERT_TRUE(render::ReadPng(out_ + "/" + name + ".png", &img[name], &why)) << why;
+    EXPECT_EQ(img[name].width, 1024) << name;
+    EXPECT_EQ(img[name].height, 683) << name;
+  }
+  const int pixels = 1024 * 683;
+  // h shows the help over the view and h again hides it: the same frame, pixel for pixel.
+  EXPECT_GT(DifferingPixels(img["base"], img["help"]), pixels / 20);
+  EXPECT_EQ(DifferingPixels(img["base"], img["back"]), 0);
+  // the robot moved (its footprint, rays and windows are drawn elsewhere).
+  EXPECT_GT(DifferingPixels(img["back"], img["moved"]), 500);
 }
 
 TEST_F(TuneHeadless, UnsavedChangesAreKeptInARecoveryCopy) {
