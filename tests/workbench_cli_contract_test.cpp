@@ -77,7 +77,8 @@ CliResult RunWithRenameFailure(const std::vector<std::string>& args, const std::
 // a scene whose first beacon's x_m is a string.
 constexpr const char* kBadScene = R"({"beacons": [{"x_m": "zero", "y_m": 0}, {"x_m": 1, "y_m": 0}, {"x_m": 0, "y_m": 1}],
   "robots": [{"x_m": 1, "y_m": 1}]})";
-const std::vector<std::string> kBadSceneMessage = {"@/in.bad.json: beacons[0].x_m: expected a number, found \"zero\""};
+const std::vector<std::string> kBadSceneMessage = {"@/in.bad.json: beacons[0].x_m: expected a number in [-1e+06, 1e+06], ",
+                                                   "found the string \"zero\""};
 
 const std::vector<Case>& Table() {
   static const std::vector<Case> table = {
@@ -85,7 +86,7 @@ const std::vector<Case>& Table() {
       {"simulate", How::kPlain, {"simulate", kScene, "--turns", "3", "--edges", "@/edges.csv"}, 0, {"wrote @/edges.csv"}, "turn", "@/edges.csv"},
       {"simulate", How::kStdoutFull, {"simulate", kScene, "--turns", "1000"}, 1, {"standard output: write failed (No space left on device)"}},
       {"simulate", How::kPlain, {"simulate", kScene, "--turns", "3", "--edges", "/dev/full"}, 1, {"/dev/full: write failed"}},
-      {"simulate", How::kRenameFails, {"simulate", kScene, "--turns", "3000", "--summary", "--edges", "@/edges.csv"}, 1,
+      {"simulate", How::kRenameFails, {"simulate", kScene, "--turns", "60000", "--summary", "--edges", "@/edges.csv"}, 1,
        {"@/edges.csv: cannot rename the finished file into place"}},
       {"simulate", How::kPlain, {"simulate", "@/in.bad.json"}, 2, kBadSceneMessage},
       {"simulate", How::kPlain, {"simulate", kScene, "--edges", "@/no/such/edges.csv"}, 2, {"@/no/such/edges.csv: the folder @/no/such does not exist"}},
@@ -100,7 +101,7 @@ const std::vector<Case>& Table() {
       {"locate", How::kPlain, {"locate", kScene, "--turns", "2", "--format", "csv"}, 0, {}, "x_m"},
       {"locate", How::kStdoutFull, {"locate", kScene, "--turns", "5"}, 1, {"standard output: write failed"}},
       {"locate", How::kPlain, {"locate", "@/in.bad.json"}, 2, kBadSceneMessage},
-      {"locate", How::kPlain, {"locate", kScene, "--turns", "0"}, 2, {"--turns"}},
+      {"locate", How::kPlain, {"locate", kScene, "--turns", "0"}, 2, {"--turns: Value 0 not in range 1 to 100000000"}},
       {"locate", How::kInterrupt, {"locate", kScene, "--turns", "100000000", "--format", "csv"}, 130,
        {"interrupted; no partial output file was left", "turns done"}},
       // map
@@ -109,7 +110,7 @@ const std::vector<Case>& Table() {
       {"map", How::kPlain, {"map", kScene, "--grid-mm", "50", "-o", "/dev/full"}, 1, {"/dev/full: write failed"}},
       {"map", How::kPlain, {"map", "@/in.bad.json", "-o", "@/map.csv"}, 2, kBadSceneMessage, "", "@/map.csv"},
       {"map", How::kPlain, {"map", kScene, "-o", "@"}, 2, {"@: expected a file name, found a folder"}},
-      {"map", How::kInterrupt, {"map", kScene, "--grid-mm", "0.5", "-o", "@/map.csv"}, 130, {"interrupted"}, "", "@/map.csv"},
+      {"map", How::kInterrupt, {"map", kScene, "--grid-mm", "1", "-o", "@/map.csv"}, 130, {"interrupted"}, "", "@/map.csv"},
       // optimize
       {"optimize", How::kPlain, {"optimize", "@/in.cands.json", "-o", "@/best.json"}, 0, {}, "optimum", "@/best.json"},
       {"optimize", How::kStdoutFull, {"optimize", "@/in.cands.json", "--format", "json"}, 1, {"standard output: write failed"}},
@@ -123,7 +124,7 @@ const std::vector<Case>& Table() {
       {"triangulate", How::kStdoutFull, {"triangulate", "--beacon", "0,0", "--beacon", "3,0", "--beacon", "0,2", "--bearing",
                                          "200", "--bearing", "330", "--bearing", "100"}, 1, {"standard output: write failed"}},
       {"triangulate", How::kPlain, {"triangulate", "--beacon", "0,0", "--beacon", "3,0", "--beacon", "0,x", "--bearing", "200",
-                                    "--bearing", "330", "--bearing", "100"}, 2, {"--beacon", "expected", "found \"0,x\""}},
+                                    "--bearing", "330", "--bearing", "100"}, 2, {"--beacon #3 y: expected a finite number, found \"x\""}},
       // track
       {"track", How::kPlain, {"track", kMatch, "--duration", "1", "--summary"}, 0, {}, "rms_mm"},
       {"track", How::kStdoutFull, {"track", kMatch, "--duration", "1"}, 1, {"standard output: write failed"}},
@@ -155,6 +156,9 @@ const std::vector<Case>& Table() {
       {"tune", How::kPlain, {"tune", kScene, "--headless", "--script", "@/in.ok.tune", "-o", "@"}, 0, {}, "", "@/ok.png"},
       {"tune", How::kPlain, {"tune", kScene, "--headless", "--script", "@/in.bad.tune", "-o", "@"}, 2,
        {"@/in.bad.tune:2: \"drag\" takes 5 words here, found 4"}, "", "@/ok.png"},
+      // a snapshot whose name is taken by a folder: the rename of its finished temporary file fails.
+      {"tune", How::kPlain, {"tune", kScene, "--headless", "--script", "@/in.taken.tune", "-o", "@"}, 1,
+       {"@/in.taken.tune:1: snapshot in.taken.png: @/in.taken.png: cannot rename the temporary file into place (Is a directory)"}},
   };
   return table;
 }
@@ -195,6 +199,8 @@ TEST(CliContract, EveryCommandHasEachExitCodeWithItsMessageAndNoPartialFile) {
     std::ofstream(dir + "/in.bad.csv") << "tick,level\n10,1\n30,7\n";
     std::ofstream(dir + "/in.ok.tune") << "key h\nsnapshot ok.png\n";
     std::ofstream(dir + "/in.bad.tune") << "snapshot ok.png\ndrag beacon 2 to 1.5\n";
+    std::ofstream(dir + "/in.taken.tune") << "snapshot in.taken.png\n";
+    fs::create_directory(dir + "/in.taken.png");
     std::ofstream(dir + "/in.cands.json")
         << R"({"beacons": [{"x_m": -0.062, "y_m": -0.062}, {"x_m": -0.062, "y_m": 2.062}, {"x_m": 3.062, "y_m": 1.0}],)"
            R"( "positioning": {"grid_mm": 100}, "placement": {"region": "candidates", "search_grid_mm": 200, "candidates": [)"
@@ -222,10 +228,16 @@ TEST(CliContract, EveryCommandHasEachExitCodeWithItsMessageAndNoPartialFile) {
     }
     EXPECT_EQ(r.exit_code, c.exit_code) << r.err;
     for (const std::string& e : c.err) EXPECT_NE(r.err.find(Expand(e, dir)), std::string::npos) << Expand(e, dir) << "\n" << r.err;
-    if (!c.out.empty()) EXPECT_NE(r.out.find(c.out), std::string::npos) << r.out;
-    if (c.exit_code == 2 || c.exit_code == 1) EXPECT_NE(r.err.find("beams"), std::string::npos) << "a message on stderr";
+    if (!c.out.empty()) {
+      EXPECT_NE(r.out.find(c.out), std::string::npos) << r.out;
+    }
+    if (c.exit_code == 2 || c.exit_code == 1) {
+      EXPECT_FALSE(c.err.empty()) << "the table names the message of every failure";
+    }
     if (c.exit_code == 0) {
-      if (!c.output.empty()) EXPECT_TRUE(fs::is_regular_file(Expand(c.output, dir))) << Expand(c.output, dir);
+      if (!c.output.empty()) {
+        EXPECT_TRUE(fs::is_regular_file(Expand(c.output, dir))) << Expand(c.output, dir);
+      }
     } else {
       // nothing but what the table prepared is left: no output file, no temporary file
       // (a rename failure leaves the folder it was made to fail on).

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -18,8 +17,11 @@ namespace beams::testing {
 namespace {
 
 constexpr double kTolerance_m = 1e-9;
-constexpr double kLocateRmsMm = 100.0;
-constexpr double kLocateWorstMm = 100.0;
+// `beams locate` on scenes/eurobot.json, 40 turns: rms error 1.5 mm, worst 2.9 mm (the
+// issue's earlier runs: 1.3-1.9 mm rms). The worst of 40 Rayleigh-like errors of that rms
+// stays under 5 mm (3.3 sigma per axis); the rms under 2.5 mm.
+constexpr double kLocateRmsMm = 2.5;
+constexpr double kLocateWorstMm = 5.0;
 
 TEST(PositioningCli, TriangulateThreeFourFive) {
   // robot at the origin heading along y: beacons (3, 0), (0, 4), (-3, 0) at -90, 0, 90 deg.
@@ -177,7 +179,6 @@ TEST(PositioningCli, LocateJsonLinesErrorsWithinTheMeasuredSpread) {
     sum2 += e * e;
     worst = std::max(worst, e);
   }
-  std::printf("MEASURE locate rms %.3f worst %.3f\n", std::sqrt(sum2 / 40), worst);
   EXPECT_LT(std::sqrt(sum2 / 40), kLocateRmsMm);
   EXPECT_LT(worst, kLocateWorstMm);
 }
@@ -218,7 +219,7 @@ TEST(PositioningCli, OptimizeFindsTheBruteForceOptimumOfSixCandidates) {
   // brute force: the worst case of `beams map` for each of the 20 triples on the same grid,
   // the singular cap (1000 mm) when their circle crosses the table.
   double best_mm = INFINITY;
-  std::array<std::array<double, 2>, 3> best{};
+  std::vector<std::pair<double, std::array<std::array<double, 2>, 3>>> scored;
   for (size_t a = 0; a < candidates.size(); ++a)
     for (size_t b = a + 1; b < candidates.size(); ++b)
       for (size_t c = b + 1; c < candidates.size(); ++c) {
@@ -231,24 +232,27 @@ TEST(PositioningCli, OptimizeFindsTheBruteForceOptimumOfSixCandidates) {
         if (mj["summary"]["too_few_cells"] != 0 || mj["summary"]["collision_cells"] != 0) continue;
         const double worst =
             CircleCrossesTable(t) || mj["summary"]["singular_cells"] != 0 ? 1000.0 : mj["max_mm"].get<double>();
-        if (worst < best_mm) {
-          best_mm = worst;
-          best = t;
-        }
+        best_mm = std::min(best_mm, worst);
+        scored.emplace_back(worst, t);
       }
-  std::printf("MEASURE optimize start %s best %s brute %.4f\n", j["scene_placement"]["objective_mm"].dump().c_str(),
-              j["best"]["objective_mm"].dump().c_str(), best_mm);
   EXPECT_NEAR(j["best"]["objective_mm"].get<double>(), best_mm, 1e-9 * best_mm);
   EXPECT_DOUBLE_EQ(j["scene_placement"]["objective_mm"].get<double>(), 1000.0);
-  // the written scene holds that triple, and `beams map` of it gives the optimum again.
+  // the written scene holds one of the triples that reach it (mirror images tie).
   const nlohmann::json written = nlohmann::json::parse(ReadText(out));
   ASSERT_EQ(written["beacons"].size(), 3u);
-  for (const auto& p : best) {
-    bool found = false;
-    for (const auto& w : written["beacons"])
-      found = found || (std::abs(w["x_m"].get<double>() - p[0]) < 1e-9 && std::abs(w["y_m"].get<double>() - p[1]) < 1e-9);
-    EXPECT_TRUE(found) << p[0] << ", " << p[1];
+  bool optimal = false;
+  for (const auto& [mm, t] : scored) {
+    if (mm > best_mm * (1 + 1e-9)) continue;
+    bool all = true;
+    for (const auto& p : t) {
+      bool found = false;
+      for (const auto& w : written["beacons"])
+        found = found || (std::abs(w["x_m"].get<double>() - p[0]) < 1e-9 && std::abs(w["y_m"].get<double>() - p[1]) < 1e-9);
+      all = all && found;
+    }
+    optimal = optimal || all;
   }
+  EXPECT_TRUE(optimal) << written.dump();
   const CliResult map = RunBeams({"map", out, "--format", "json"});
   ASSERT_EQ(map.exit_code, 0) << map.err;
   EXPECT_NEAR(nlohmann::json::parse(map.out)["max_mm"].get<double>(), best_mm, 1e-9 * best_mm);
