@@ -5,7 +5,7 @@ CMAKE_FLAGS ?=
 
 FUZZ_SECONDS ?= 60
 
-.PHONY: deps configure build demo test bench snapshots-update fuzz sanitize clean
+.PHONY: deps configure build demo test bench snapshots-update fuzz fuzz-corpus sanitize mutants clean
 
 deps:
 	@./scripts/install-deps
@@ -34,6 +34,21 @@ fuzz: deps
 	  -DCMAKE_BUILD_TYPE=RelWithDebInfo > build-fuzz.configure.log 2>&1 || (cat build-fuzz.configure.log; exit 1)
 	@cmake --build build-fuzz -j $(JOBS)
 	./scripts/run-fuzzers build-fuzz $(FUZZ_SECONDS)
+
+# as `make fuzz`, then merge what reached new coverage into the committed corpora
+# (tests/fuzz/corpus/<name>, minimised by libFuzzer -merge=1); commit them.
+fuzz-corpus: deps
+	@cmake -S . -B build-fuzz -DBEAMS_FUZZ=ON -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+	  -DCMAKE_BUILD_TYPE=RelWithDebInfo > build-fuzz.configure.log 2>&1 || (cat build-fuzz.configure.log; exit 1)
+	@cmake --build build-fuzz -j $(JOBS)
+	./scripts/run-fuzzers build-fuzz $(FUZZ_SECONDS) --merge
+
+# the mutant suite (docs/validation.md "Mutants"): every deliberate bug in tests/mutants/
+# applied alone to a scratch worktree of HEAD (MUTANTS_DIR, kept for incremental rebuilds),
+# its test binaries rebuilt and run; fails if any mutant survives.
+MUTANTS_DIR ?= /tmp/beams-mutants
+mutants:
+	MUTANT_JOBS=$(JOBS) ./scripts/run-mutants $(MUTANTS_DIR)
 
 # the whole suite under AddressSanitizer + UndefinedBehaviorSanitizer + LeakSanitizer
 # (build-asan/; -O1 -g1 and no benchmarks, to keep the build short; tests/lsan.supp lists

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "tests/cli_runner.h"
 #include "tests/render_test_util.h"
@@ -33,6 +34,36 @@ TEST(RenderCli, WritesThePngAndSaysWhere) {
   int files = 0;
   for (const auto& e : fs::directory_iterator(dir)) files += e.is_regular_file();
   EXPECT_EQ(files, 1);  // no temporary file left
+}
+
+TEST(RenderCli, EachMotionLayerDrawsItsOwnPixels) {
+  // scenes/match.json at 640x440 with the table and robots only, then with one motion
+  // layer more: trajectories (truth and the three estimates), shadows (the robots'
+  // footprints hiding beacons) and ghost rays (the shiny border) each add pixels of their
+  // own, and no two of them draw the same.
+  const std::string dir = ScratchDir("render-motion");
+  std::map<std::string, render::RgbaImage> img;
+  for (const std::string layers : {"table,robots", "table,robots,trajectories", "table,robots,shadows", "table,robots,ghosts"}) {
+    const std::string out = dir + "/" + layers + ".png";
+    const CliResult r = RunBeams({"render", SourcePath("scenes/match.json"), "-o", out, "--size", "640x440", "--turns", "1",
+                                  "--layers", layers});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::string why;
+    ASSERT_TRUE(render::ReadPng(out, &img[layers], &why)) << why;
+  }
+  const auto differing = [](const render::RgbaImage& a, const render::RgbaImage& b) {
+    int n = 0;
+    for (size_t k = 0; k + 3 < a.rgba.size(); k += 4)
+      n += a.rgba[k] != b.rgba[k] || a.rgba[k + 1] != b.rgba[k + 1] || a.rgba[k + 2] != b.rgba[k + 2];
+    return n;
+  };
+  const render::RgbaImage& base = img["table,robots"];
+  for (const char* layer : {"trajectories", "shadows", "ghosts"})
+    EXPECT_GT(differing(base, img[std::string("table,robots,") + layer]), 1000) << layer;
+  EXPECT_GT(differing(img["table,robots,trajectories"], img["table,robots,shadows"]), 1000);
+  EXPECT_GT(differing(img["table,robots,shadows"], img["table,robots,ghosts"]), 1000);
+  EXPECT_GT(differing(img["table,robots,trajectories"], img["table,robots,ghosts"]), 1000);
+  fs::remove_all(dir);
 }
 
 TEST(RenderCli, SameSceneGivesIdenticalBytesTwiceAndSingleThreaded) {

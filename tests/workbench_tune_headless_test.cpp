@@ -198,6 +198,53 @@ TEST_F(TuneHeadless, SnapshotsShowWhatTheScriptDid) {
   EXPECT_GT(DifferingPixels(img["back"], img["moved"]), 500);
 }
 
+TEST_F(TuneHeadless, KeysNudgeSelectRecodeAndStepPowerAndLens) {
+  // eurobot.json: B1 (-0.062, -0.062) C1, B2 (-0.062, 2.062) C2, B3 (3.062, 1) C3; 100 mW;
+  // lens 113.1 mm2. Tab selects B2; arrows nudge it 1 mm (shift: 10 mm); C steps back to
+  // the previous free code (C1 is B1's, so C5); + and = add 10 mW, - takes 10 off; ] and [
+  // step the lens by 10 mm2; shift+Tab goes back to B1, which Down nudges 1 mm.
+  const CliResult r = Run(
+      "key Tab\nkey Right\nkey Right\nkey shift+Up\nkey C\nkey +\nkey +\nkey -\nkey =\n"
+      "key ]\nkey ]\nkey [\nkey shift+Tab\nkey Down\nkey s\n");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const nlohmann::json saved = Json(out_ + "/tune.json");
+  constexpr double kMm = 1e-9;
+  EXPECT_NEAR(saved["beacons"][1]["x_m"].get<double>(), -0.060, kMm);
+  EXPECT_NEAR(saved["beacons"][1]["y_m"].get<double>(), 2.072, kMm);
+  EXPECT_EQ(saved["beacons"][1]["code"].get<int>(), 5);
+  EXPECT_NEAR(saved["beacons"][1]["power_mw"].get<double>(), 120.0, 1e-9);
+  EXPECT_NEAR(saved["sensor"]["lens_area_mm2"].get<double>(), 123.1, 1e-9);
+  EXPECT_NEAR(saved["beacons"][0]["x_m"].get<double>(), -0.062, kMm);
+  EXPECT_NEAR(saved["beacons"][0]["y_m"].get<double>(), -0.063, kMm);
+  EXPECT_NEAR(saved["beacons"][0]["power_mw"].get<double>(), 100.0, 1e-9);
+  EXPECT_EQ(saved["beacons"][0]["code"].get<int>(), 1);
+  EXPECT_NEAR(saved["beacons"][2]["x_m"].get<double>(), 3.062, kMm);
+}
+
+TEST_F(TuneHeadless, ResetGivesBackTheSceneAsLoaded) {
+  const CliResult r = Run("key Tab\nkey Right\nkey c\nkey +\nkey ]\nkey r\nkey s\n");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("reset to the scene as loaded"), std::string::npos) << r.out;
+  EXPECT_EQ(ReadText(out_ + "/tune.json"), ReadText(scene_));
+}
+
+TEST_F(TuneHeadless, MTogglesTheHeatmapAndPWritesTheFrameShown) {
+  const CliResult r = Run("snapshot plain.png\nkey m\nsnapshot heat.png\nkey p\nkey m\nsnapshot again.png\n");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("heatmap on"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("heatmap off"), std::string::npos) << r.out;
+  std::map<std::string, render::RgbaImage> img;
+  for (const char* name : {"plain.png", "heat.png", "again.png", "tune-tune-001.png"}) {
+    std::string why;
+    ASSERT_TRUE(render::ReadPng(out_ + "/" + name, &img[name], &why)) << why << "\n" << r.out;
+  }
+  // the heatmap fills the table: most of it changes colour; m again hides it.
+  EXPECT_GT(DifferingPixels(img["plain.png"], img["heat.png"]), 1024 * 683 / 4);
+  EXPECT_EQ(DifferingPixels(img["plain.png"], img["again.png"]), 0);
+  // p saves the frame on screen (the heatmap on), numbered from 001.
+  EXPECT_EQ(DifferingPixels(img["heat.png"], img["tune-tune-001.png"]), 0);
+}
+
 TEST_F(TuneHeadless, UnsavedChangesAreKeptInARecoveryCopy) {
   const CliResult r = Run("drag beacon 2 to 1.0 2.05\n");
   ASSERT_EQ(r.exit_code, 0) << r.err;
