@@ -29,6 +29,7 @@ add_executable(beams_engine_tests
   engine_code_design_test.cpp
   engine_enum_names_test.cpp
   engine_grid_test.cpp
+  engine_json_reader_test.cpp
   engine_number_format_test.cpp
   engine_odometry_test.cpp
   engine_onboard_defs_test.cpp
