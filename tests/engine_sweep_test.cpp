@@ -101,6 +101,28 @@ TEST(Sweep, AndHypothesisDropsShortBursts) {
     EXPECT_GE(static_cast<double>(edges[i + 1].tick - edges[i].tick), std::floor(min_ticks));
 }
 
+TEST(Sweep, GapsUnderTheReceiverMinimumMergeTheBursts) {
+  // the family's gaps are one bit (30.8 us) long: with the receiver's minimum gap above a
+  // bit every window is one burst (2 edges per beacon per turn); just below a bit, or with
+  // merging off, every gap is seen.
+  SceneDef s = IdealScene();
+  const auto edges_per_turn = [&](bool merge, double min_gap_bits) {
+    SceneDef c = s;
+    c.sensor.receiver.merge_gaps = merge;
+    c.sensor.receiver.min_gap_s = min_gap_bits * c.sensor.bit_s;
+    Sweep sweep(c, 0);
+    std::vector<Edge> edges;
+    std::vector<WindowTruth> truths;
+    for (int t = 0; t < 10; ++t) sweep.Turn(c.robots[0].pose, &edges, &truths);
+    sweep.Flush(&edges);
+    return static_cast<double>(edges.size()) / 10.0;
+  };
+  const double seen = edges_per_turn(false, 1.2);
+  EXPECT_EQ(edges_per_turn(true, 1.2), 2.0 * static_cast<double>(s.beacons.size()));
+  EXPECT_EQ(edges_per_turn(true, 0.8), seen);
+  EXPECT_GT(seen, 10.0 * static_cast<double>(s.beacons.size()));
+}
+
 // the receiver level at `tick` of an edge stream that starts low.
 int LevelAt(const std::vector<Edge>& edges, int64_t tick) {
   int level = 0;

@@ -55,6 +55,27 @@ TEST(Decoder, OneBeaconIsIdentified) {
   EXPECT_NEAR(det[0].phi_r_rad, kTwoPi * 1010.5 / 62400.0, kTolerance);
 }
 
+TEST(Decoder, DurationsWithinTheBitToleranceAndNoFurther) {
+  // every falling edge but the last moved k ticks later: each burst k ticks long, each gap k
+  // short. With 20-tick bits and a tolerance of 0.4 bit (8 ticks) k = 7 still decodes as
+  // C3, k = 9 fits no whole number of bits.
+  for (const int64_t k : {int64_t{7}, int64_t{9}}) {
+    std::vector<Edge> edges = CodeEdges(FamilyCode(3, 5), 1000, 1010, 1650);
+    for (size_t i = 1; i + 1 < edges.size(); ++i)
+      if (edges[i].level == 0) edges[i].tick += k;
+    const std::vector<Detection> det = DecodeAll(TestDef(), edges);
+    ASSERT_EQ(det.size(), 1u) << k;
+    if (k == 7) {
+      EXPECT_EQ(det[0].status, DetectionStatus::kAccepted) << det[0].reason;
+      EXPECT_EQ(det[0].id, 2);
+      EXPECT_EQ(det[0].bad_durations, 0);
+    } else {
+      EXPECT_NE(det[0].status, DetectionStatus::kAccepted);
+      EXPECT_GT(det[0].bad_durations, 0);
+    }
+  }
+}
+
 TEST(Decoder, EveryFamilyCodeIsIdentifiedAtEveryPhase) {
   const DecoderDef def = TestDef();
   for (int i = 1; i <= 5; ++i) {
