@@ -36,6 +36,7 @@ add_executable(beams_engine_tests
   engine_code_design_test.cpp
   engine_enum_names_test.cpp
   engine_grid_test.cpp
+  engine_json_reader_test.cpp
   engine_number_format_test.cpp
   engine_odometry_test.cpp
   engine_onboard_defs_test.cpp
@@ -58,6 +59,7 @@ target_link_libraries(beams_engine_tests PRIVATE beams::engine GTest::gtest_main
 gtest_discover_tests(beams_engine_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(beams_cli_tests
+  workbench_cli_contract_test.cpp
   workbench_cli_test.cpp
   workbench_determinism_test.cpp
   workbench_drawing_loader_test.cpp
