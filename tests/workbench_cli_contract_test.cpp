@@ -152,6 +152,12 @@ const std::vector<Case>& Table() {
       {"snapshot", How::kPlain, {"snapshot", "compare", "@/in.a.png", "@/in.a.png"}, 0, {}},
       {"snapshot", How::kPlain, {"snapshot", "compare", "@/in.a.png", "@/in.b.png", "--diff", "/dev/full"}, 1, {"/dev/full"}},
       {"snapshot", How::kPlain, {"snapshot", "compare", "@/in.a.png", "@/in.bad.csv"}, 2, {"@/in.bad.csv"}},
+      {"snapshot", How::kPlain, {"snapshot", "test", "@/no-scenes", "--baseline", "@"}, 2,
+       {"SCENES: expected a folder, found no folder \"@/no-scenes\""}},
+      // scene check (its exit 1 for warnings: tests/workbench_scene_check_cli_test.cpp)
+      {"scene", How::kPlain, {"scene", "check", kScene}, 0, {}, "no warnings"},
+      {"scene", How::kStdoutFull, {"scene", "check", kScene}, 1, {"standard output: write failed"}},
+      {"scene", How::kPlain, {"scene", "check", "@/in.bad.json"}, 2, kBadSceneMessage},
       // tune
       {"tune", How::kPlain, {"tune", kScene, "--headless", "--script", "@/in.ok.tune", "-o", "@"}, 0, {}, "", "@/ok.png"},
       {"tune", How::kPlain, {"tune", kScene, "--headless", "--script", "@/in.bad.tune", "-o", "@"}, 2,
