@@ -20,6 +20,7 @@ void BM_SimulateTurn(benchmark::State& state) {
     run.Step(scene.robots[0].pose, &done, &edges);
     edge_count += static_cast<int64_t>(edges.size());
     benchmark::DoNotOptimize(done.data());
+    for (TurnRecord& rec : done) run.Recycle(std::move(rec));
     done.clear();
   }
   state.SetItemsProcessed(edge_count);

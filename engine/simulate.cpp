@@ -17,6 +17,26 @@ const char* ToString(ObservationStatus status) {
   return "missed";
 }
 
+namespace {
+
+// an observation as new, its detection's buffers kept.
+void Reset(Observation* o) {
+  o->status = ObservationStatus::kMissed;
+  o->in_range = false;
+  o->truth = WindowTruth{};
+  o->error_rad = 0.0;
+  Detection& d = o->detection;
+  d.tick_r = d.tick_f = 0;
+  d.phi_r_rad = d.phi_f_rad = d.phi_b_rad = d.phi_w_rad = 0.0;
+  d.id = -1;
+  d.status = DetectionStatus::kUnknown;
+  d.bursts = d.bad_durations = 0;
+  d.code_hits.clear();
+  d.reason.clear();
+}
+
+}  // namespace
+
 RobotRun::RobotRun(const SceneDef& scene, int robot)
     : scene_(scene), robot_(robot), sweep_(scene, robot), decoder_(MakeDecoderDef(scene)) {}
 
@@ -85,6 +105,13 @@ void RobotRun::Step(std::vector<TurnRecord>* done, std::vector<Edge>* edges) {
 
 void RobotRun::Ingest(int turn, std::vector<TurnRecord>* done, std::vector<Edge>* edges) {
   TurnRecord rec;
+  if (!spare_.empty()) {
+    rec = std::move(spare_.back());
+    spare_.pop_back();
+    for (Observation& o : rec.observations) Reset(&o);
+    rec.extra.clear();
+    rec.unmatched.clear();
+  }
   rec.turn = turn;
   rec.robot = robot_;
   rec.start_s = sweep_.TurnStart_s(turn);

@@ -53,6 +53,9 @@ class RobotRun {
   // end of the run: every pending turn comes out.
   void Finish(std::vector<TurnRecord>* done, std::vector<Edge>* edges = nullptr);
 
+  // a record that came out, handed back once used: its buffers serve a later turn.
+  void Recycle(TurnRecord&& record) { spare_.push_back(std::move(record)); }
+
   const Sweep& sweep() const { return sweep_; }
 
  private:
@@ -70,6 +73,7 @@ class RobotRun {
   std::vector<WindowTruth> truths_;
   std::vector<Detection> detections_;
   std::vector<Observation*> matches_;  // scratch of Match
+  std::vector<TurnRecord> spare_;      // recycled records
 };
 
 }  // namespace beams

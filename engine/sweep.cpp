@@ -118,6 +118,13 @@ Sweep::Sweep(const SceneDef& scene, int robot) : scene_(scene), robot_(robot) {
     Rng rng(StreamSeed(scene.seed, kStreamBeaconPhase, i));
     bit_s_.push_back(bit);
     phase_s_.push_back(rng.Uniform() * bit * static_cast<double>(b.code.bits.size()));
+    // per bit of the code: how many bits from it on keep its value (cyclic; the length for
+    // a constant code).
+    const size_t n = b.code.bits.size();
+    std::vector<int> left(n, 0);
+    for (size_t k = 0; k < n; ++k)
+      while (left[k] < static_cast<int>(n) && b.code.bits[(k + static_cast<size_t>(left[k])) % n] == b.code.bits[k]) ++left[k];
+    run_left_.push_back(std::move(left));
   }
   pending_.reserve(256);
   runs_.reserve(256);
@@ -135,35 +142,40 @@ Sweep::Sweep(const SceneDef& scene, int robot) : scene_(scene), robot_(robot) {
     emitters_.push_back(Emitter{scene.ir_sources[k].pos_m, scene.ir_sources[k].power_w, -1, WindowKind::kInterference,
                                 static_cast<int>(k)});
   for (const RobotDef& r : scene.robots) trajectories_.emplace_back(r.pose, r.trajectory);
+  window_models_.resize(emitters_.size());
+  still_views_.resize(emitters_.size());
 }
 
 int64_t Sweep::ToTick(double t_s) const {
-  return static_cast<int64_t>(std::floor((t_s - offset_s_) * scene_.sensor.timer_hz));
+  // floor without the library call: truncate, then step down below zero (same value).
+  const double ticks = (t_s - offset_s_) * scene_.sensor.timer_hz;
+  if (!(std::abs(ticks) < 0x1p62)) return static_cast<int64_t>(std::floor(ticks));
+  const int64_t whole = static_cast<int64_t>(ticks);
+  return static_cast<double>(whole) > ticks ? whole - 1 : whole;
 }
 
 void Sweep::EmitBursts(int beacon, double start_s, double end_s) {
-  // the code's ON bits that overlap [start, end], merged into bursts.
+  // the code's ON runs that overlap [start, end], a run at a time.
   const Code& code = scene_.beacons[static_cast<size_t>(beacon)].code;
+  const std::vector<int>& left = run_left_[static_cast<size_t>(beacon)];
   const double bit = bit_s_[static_cast<size_t>(beacon)];
   const double phase = phase_s_[static_cast<size_t>(beacon)];
   const int64_t length = static_cast<int64_t>(code.bits.size());
   int64_t i = static_cast<int64_t>(std::floor((start_s + phase) / bit));
   size_t pos = static_cast<size_t>(((i % length) + length) % length);
-  bool open = false;
-  for (;; ++i) {
-    const double bit_start = static_cast<double>(i) * bit - phase;
-    if (bit_start >= end_s) break;
-    const bool on = code.bits[pos] != 0;
-    if (++pos == code.bits.size()) pos = 0;
-    if (on && !open) {
-      pending_.push_back(Interval{std::max(start_s, bit_start), 0.0});
-      open = true;
-    } else if (!on && open) {
-      pending_.back().end_s = bit_start;
-      open = false;
-    }
+  bool on = code.bits[pos] != 0;
+  double bit_start = static_cast<double>(i) * bit - phase;
+  while (bit_start < end_s) {
+    // a constant code is one endless run.
+    const int run = left[pos];
+    const double next_start = run < length ? static_cast<double>(i + run) * bit - phase : end_s;
+    if (on) pending_.push_back(Interval{std::max(start_s, bit_start), std::min(next_start, end_s)});
+    i += run;
+    pos += static_cast<size_t>(run);
+    if (pos >= code.bits.size()) pos -= code.bits.size();
+    on = !on;
+    bit_start = next_start;
   }
-  if (open) pending_.back().end_s = end_s;
 }
 
 void Sweep::Turn(const Pose2& pose, std::vector<Edge>* edges, std::vector<WindowTruth>* truths) {
@@ -174,20 +186,30 @@ void Sweep::Turn(std::vector<Edge>* edges, std::vector<WindowTruth>* truths) {
   TurnOf(trajectories_[static_cast<size_t>(robot_)], edges, truths);
 }
 
-int Sweep::Crossings(const Trajectory& own, bool still, const Emitter& e, double t0, Crossing out[2]) const {
+int Sweep::Crossings(const Trajectory& own, bool still, const Emitter& e, double t0, Crossing out[2]) {
   const SensorDef& s = scene_.sensor;
   const double omega = s.omega_rad_per_s();
   const double power = e.power_w;
   if (still) {
-    // closed form: the turret meets the emitter at its bearing, the window is symmetric.
+    // closed form: the turret meets the emitter at its bearing, the window is symmetric;
+    // all but the turn's start is kept while the robot stays at one pose.
     const Pose2 pose = own.PoseAt(t0);
-    const Eigen::Vector2d d = e.pos_m - pose.pos_m;
+    StillView& v = still_views_[static_cast<size_t>(&e - emitters_.data())];
+    if (!(v.pose.pos_m == pose.pos_m && v.pose.heading_rad == pose.heading_rad && v.valid)) {
+      const Eigen::Vector2d d = e.pos_m - pose.pos_m;
+      v.valid = true;
+      v.pose = pose;
+      v.distance_m = d.norm();
+      v.half_window_rad = HalfWindow_rad(s, power, v.distance_m);
+      v.bearing_rad = WrapTwoPi(std::atan2(d.y(), d.x()) - pose.heading_rad);
+      v.centre_after_s = WrapTwoPi(v.bearing_rad - s.zero_reference_rad) / omega;
+    }
     Crossing& c = out[0];
-    c.distance_m = d.norm();
-    c.half_window_rad = HalfWindow_rad(s, power, c.distance_m);
+    c.distance_m = v.distance_m;
+    c.half_window_rad = v.half_window_rad;
     if (!(c.half_window_rad > 0.0)) return 0;
-    c.bearing_rad = WrapTwoPi(std::atan2(d.y(), d.x()) - pose.heading_rad);
-    c.centre_s = t0 + WrapTwoPi(c.bearing_rad - s.zero_reference_rad) / omega;
+    c.bearing_rad = v.bearing_rad;
+    c.centre_s = t0 + v.centre_after_s;
     const double half_s = c.half_window_rad / omega;
     c.rise_s = c.centre_s - half_s;
     c.fall_s = c.centre_s + half_s;
@@ -279,8 +301,17 @@ void Sweep::EmitWindow(const Emitter& e, const Crossing& c, Rng* rng, double* wi
   const double window = 2.0 * c.half_window_rad;
   double rise = c.rise_s, fall = c.fall_s;
   if (open) {
-    rise += rng->Normal() * RiseSigma_rad(s, window) / c.rise_rate + RiseDelay_s(s, window);
-    fall += rng->Normal() * FallSigma_rad(s, window) / c.fall_rate + FallDelay_s(s, window);
+    // the four window powers of the noise and AGC models, again only when the window changed.
+    WindowModel& m = window_models_[static_cast<size_t>(&e - emitters_.data())];
+    if (!(m.window_rad == window)) {
+      m.window_rad = window;
+      m.rise_sigma_rad = RiseSigma_rad(s, window);
+      m.fall_sigma_rad = FallSigma_rad(s, window);
+      m.rise_delay_s = RiseDelay_s(s, window);
+      m.fall_delay_s = FallDelay_s(s, window);
+    }
+    rise += rng->Normal() * m.rise_sigma_rad / c.rise_rate + m.rise_delay_s;
+    fall += rng->Normal() * m.fall_sigma_rad / c.fall_rate + m.fall_delay_s;
   }
   *widest_half_s = std::max({*widest_half_s, c.centre_s - rise, fall - c.centre_s});
   const double moved_s = std::max(std::abs(rise - c.rise_s), std::abs(fall - c.fall_s));

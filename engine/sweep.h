@@ -135,7 +135,7 @@ class Sweep {
   void TurnOf(const Trajectory& own, std::vector<Edge>* edges, std::vector<WindowTruth>* truths);
   // the crossings of one emitter during the turn starting at t0: one when the robot is
   // still (closed form), zero to two when it turns (Newton on the crossing equation).
-  int Crossings(const Trajectory& own, bool still, const Emitter& e, double t0, Crossing out[2]) const;
+  int Crossings(const Trajectory& own, bool still, const Emitter& e, double t0, Crossing out[2]);
   // the light path of an emitter seen from `robot_m` is open; *blocker is the robot in the way.
   bool Visible(const Emitter& e, const Eigen::Vector2d& robot_m, double t_s, int* blocker) const;
   void EmitWindow(const Emitter& e, const Crossing& c, Rng* rng, double* widest_half_s,
@@ -144,17 +144,34 @@ class Sweep {
   void EmitRandomBursts(const IrSourceDef& source, double start_s, double end_s, Rng* rng);
   void Finalise(std::vector<Interval>* runs, Rng* rng, std::vector<Edge>* edges) const;
 
+  // the noise and AGC model of one emitter's last window (EmitWindow).
+  struct WindowModel {
+    double window_rad = -1.0;
+    double rise_sigma_rad = 0.0, fall_sigma_rad = 0.0, rise_delay_s = 0.0, fall_delay_s = 0.0;
+  };
+
+  // an emitter seen from the pose of the last still turn (Crossings).
+  struct StillView {
+    bool valid = false;
+    Pose2 pose;
+    double distance_m = 0.0, half_window_rad = 0.0, bearing_rad = 0.0;
+    double centre_after_s = 0.0;  // the window's centre after the turn's start
+  };
+
   const SceneDef& scene_;
   int robot_ = 0;
   int turn_ = 0;
   double offset_s_ = 0.0;  // robot's turn 0 starts at this global time
   std::vector<double> phase_s_;
   std::vector<double> bit_s_;
+  std::vector<std::vector<int>> run_left_;  // per beacon and code bit: bits left in its run
   std::vector<Interval> pending_;
   std::vector<Interval> runs_;
   int64_t horizon_tick_ = INT64_MIN;
   std::vector<Emitter> emitters_;        // beacons, then ghosts, then IR sources
   std::vector<Trajectory> trajectories_;  // one per scene robot
+  std::vector<WindowModel> window_models_;  // one per emitter
+  std::vector<StillView> still_views_;      // one per emitter
 };
 
 }  // namespace beams

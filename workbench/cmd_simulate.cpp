@@ -197,6 +197,7 @@ int RunSimulate(const SimulateOptions& opt) {
           }
         }
         if (!opt.summary) printer.Record(rec);
+        runs[r].Recycle(std::move(ready[r].front()));
         ready[r].pop_front();
       }
     }
@@ -223,7 +224,7 @@ int RunSimulate(const SimulateOptions& opt) {
       collect(r);
     }
     drain();
-    progress.Set(turn + 1);
+    if ((turn + 1) % 256 == 0 || turn + 1 == opt.turns) progress.Set(turn + 1);
   }
   for (size_t r = 0; r < runs.size(); ++r) {
     runs[r].Finish(&done, capture ? &edges : nullptr);

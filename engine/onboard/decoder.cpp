@@ -25,14 +25,25 @@ bool FitsOnePhase(const std::vector<Run>& code, const std::vector<Run>& runs, do
   for (size_t j = 0; j < m; ++j) {
     if (code[j].on) continue;
     bool fits = true;
-    for (size_t t = 0; t < runs.size() && fits; ++t) fits = code[(j + t) % m] == runs[t];
+    size_t k = j;  // (j + t) mod m
+    for (size_t t = 0; t < runs.size() && fits; ++t) {
+      fits = code[k] == runs[t];
+      if (++k == m) k = 0;
+    }
     if (!fits) continue;
-    const Run& before = code[(j + m - 1) % m];
-    const Run& after = code[(j + runs.size()) % m];
+    const Run& before = code[j == 0 ? m - 1 : j - 1];
+    const Run& after = code[k];
     if (first_ticks <= (before.bits + tolerance) * bit_ticks && last_ticks <= (after.bits + tolerance) * bit_ticks)
       return true;
   }
   return false;
+}
+
+// fmod(x, steps) for 0 <= x < 2^52 and a whole number of steps, exactly (fmod is exact; so
+// are the integer remainder and the split of x into its whole and fractional parts).
+double TurnRemainder(double x, int steps) {
+  const int64_t whole = static_cast<int64_t>(x);
+  return static_cast<double>(whole % steps) + (x - static_cast<double>(whole));
 }
 
 }  // namespace
@@ -63,39 +74,45 @@ const char* ToString(DetectionStatus status) {
 }
 
 Decoder::Decoder(DecoderDef def) : def_(std::move(def)) {
+  int longest_run = 1;
   for (const Code& c : def_.codes) {
     code_runs_.push_back(CyclicRuns(c));
     if (code_runs_.back().size() == 1) has_constant_code_ = true;
+    for (const Run& r : code_runs_.back()) longest_run = std::max(longest_run, r.bits);
   }
-  // every (gap, burst, gap) stretch of every code, for the first look-up of a burst.
+  // every (gap, burst, gap) stretch of every code, for the first look-up of a burst,
+  // grouped by burst length (table order kept within a group).
+  std::vector<Pattern> all;
   for (size_t c = 0; c < code_runs_.size(); ++c) {
     const std::vector<Run>& cr = code_runs_[c];
     if (cr.size() < 2) continue;
     for (size_t j = 0; j < cr.size(); ++j)
       if (!cr[j].on)
-        patterns_.push_back(Pattern{cr[j].bits, cr[(j + 1) % cr.size()].bits, cr[(j + 2) % cr.size()].bits,
-                                    static_cast<int>(c), j});
+        all.push_back(Pattern{cr[j].bits, cr[(j + 1) % cr.size()].bits, cr[(j + 2) % cr.size()].bits,
+                              static_cast<int>(c), j});
   }
+  burst_first_.assign(static_cast<size_t>(longest_run) + 2, 0);
+  for (const Pattern& pat : all) ++burst_first_[static_cast<size_t>(pat.burst) + 1];
+  for (size_t b = 1; b < burst_first_.size(); ++b) burst_first_[b] += burst_first_[b - 1];
+  patterns_.resize(all.size());
+  std::vector<uint32_t> next(burst_first_.begin(), burst_first_.end() - 1);
+  for (const Pattern& pat : all) patterns_[next[static_cast<size_t>(pat.burst)]++] = pat;
+  // durations up to a little beyond the longest run, classified once.
+  const double covered_ticks = std::min((longest_run + 2.0) * def_.bit_ticks, 65536.0);
+  bits_of_ticks_.resize(static_cast<size_t>(covered_ticks) + 1);
+  for (size_t t = 0; t < bits_of_ticks_.size(); ++t) bits_of_ticks_[t] = ClassifyTicks(static_cast<int64_t>(t));
   edges_.reserve(256);
+}
+
+int Decoder::ClassifyTicks(int64_t ticks) const {
+  return ClassifyBits(static_cast<double>(ticks), def_.bit_ticks, def_.bit_tolerance);
 }
 
 double Decoder::TickAngle_rad(double tick) const {
   const double steps = def_.steps_per_turn;
-  const double in_turn = std::fmod(tick + 0.5, steps);
+  const double x = tick + 0.5;
+  const double in_turn = x >= 0.0 && x < 0x1p52 ? TurnRemainder(x, def_.steps_per_turn) : std::fmod(x, steps);
   return WrapTwoPi(def_.zero_reference_rad + kTwoPi * in_turn / steps);
-}
-
-void Decoder::Push(const Edge& edge, std::vector<Detection>* out) {
-  if (edge.tick < last_tick_ || edge.level > 1 || edge.level == last_level_) {
-    ++ignored_;
-    return;
-  }
-  if (edge.level == 1 && !edges_.empty() && static_cast<double>(edge.tick - last_tick_) > def_.timeout_ticks) {
-    Close(out);
-  }
-  edges_.push_back(edge.tick);
-  last_tick_ = edge.tick;
-  last_level_ = edge.level;
 }
 
 void Decoder::AdvanceTo(int64_t tick, std::vector<Detection>* out) {
@@ -130,12 +147,8 @@ Detection Decoder::Analyse() {
   std::vector<Run>& runs = runs_;
   runs.clear();
   for (size_t k = 0; k + 1 < n; ++k) {
-    if (k > 0) {
-      const double burst = static_cast<double>(edges_[2 * k + 1] - edges_[2 * k]);
-      runs.push_back(Run{true, ClassifyBits(burst, def_.bit_ticks, def_.bit_tolerance)});
-    }
-    const double gap = static_cast<double>(edges_[2 * k + 2] - edges_[2 * k + 1]);
-    runs.push_back(Run{false, ClassifyBits(gap, def_.bit_ticks, def_.bit_tolerance)});
+    if (k > 0) runs.push_back(Run{true, Classify(edges_[2 * k + 1] - edges_[2 * k])});
+    runs.push_back(Run{false, Classify(edges_[2 * k + 2] - edges_[2 * k + 1])});
   }
   for (const Run& r : runs) d.bad_durations += r.bits == 0 ? 1 : 0;
 
@@ -152,11 +165,16 @@ Detection Decoder::Analyse() {
   };
   for (size_t p = 1; p + 1 < runs.size(); p += 2) {
     if (runs[p - 1].bits == 0 || runs[p].bits == 0 || runs[p + 1].bits == 0) continue;
-    // the (gap, burst, gap) patterns of the table, precomputed.
+    // the (gap, burst, gap) patterns of the table with this burst length, precomputed.
     candidates.clear();
-    for (const Pattern& pat : patterns_)
-      if (pat.gap_before == runs[p - 1].bits && pat.burst == runs[p].bits && pat.gap_after == runs[p + 1].bits)
-        candidates.emplace_back(pat.code, pat.offset);
+    const size_t burst = static_cast<size_t>(runs[p].bits);
+    if (burst + 1 < burst_first_.size()) {
+      for (uint32_t k = burst_first_[burst]; k < burst_first_[burst + 1]; ++k) {
+        const Pattern& pat = patterns_[k];
+        if (pat.gap_before == runs[p - 1].bits && pat.gap_after == runs[p + 1].bits)
+          candidates.emplace_back(pat.code, pat.offset);
+      }
+    }
     // more runs only while two codes are left.
     for (size_t length = 3; distinct_codes() > 1 && p - 1 + length < runs.size() && runs[p - 1 + length].bits != 0;
          ++length) {

@@ -65,7 +65,18 @@ class Decoder {
   explicit Decoder(DecoderDef def);
 
   // one edge; a repeated level or a tick earlier than the last is ignored and counted.
-  void Push(const Edge& edge, std::vector<Detection>* out);
+  void Push(const Edge& edge, std::vector<Detection>* out) {
+    if (edge.tick < last_tick_ || edge.level > 1 || edge.level == last_level_) {
+      ++ignored_;
+      return;
+    }
+    if (edge.level == 1 && !edges_.empty() && static_cast<double>(edge.tick - last_tick_) > def_.timeout_ticks) {
+      Close(out);
+    }
+    edges_.push_back(edge.tick);
+    last_tick_ = edge.tick;
+    last_level_ = edge.level;
+  }
   // no edge will come before `tick`: close the open window if its timeout has passed.
   void AdvanceTo(int64_t tick, std::vector<Detection>* out);
   // close the open window (end of stream).
@@ -80,6 +91,12 @@ class Decoder {
  private:
   void Close(std::vector<Detection>* out);
   Detection Analyse();
+  // a duration in ticks as a whole number of bits, 0 when it fits none (a table look-up).
+  int Classify(int64_t ticks) const {
+    if (ticks >= 0 && ticks < static_cast<int64_t>(bits_of_ticks_.size())) return bits_of_ticks_[static_cast<size_t>(ticks)];
+    return ClassifyTicks(ticks);
+  }
+  int ClassifyTicks(int64_t ticks) const;
 
   // a gap, the burst after it and the next gap, at `offset` in the runs of `code`.
   struct Pattern {
@@ -90,7 +107,9 @@ class Decoder {
 
   DecoderDef def_;
   std::vector<std::vector<Run>> code_runs_;
-  std::vector<Pattern> patterns_;
+  std::vector<Pattern> patterns_;        // grouped by burst length, table order within
+  std::vector<uint32_t> burst_first_;    // patterns_ of burst length b: [first[b], first[b + 1])
+  std::vector<int32_t> bits_of_ticks_;   // Classify of every duration below its size
   std::vector<int64_t> edges_;  // r1 f1 r2 f2 ... of the open window
   int last_level_ = 0;
   int64_t last_tick_ = INT64_MIN;
