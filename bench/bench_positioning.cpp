@@ -2,7 +2,8 @@
 // heading, <= 50 ns per call), BM_PoseLeastSquares (4 bearings, consensus + LM + covariance),
 // BM_PrecisionMap (300 x 200 map on one core, <= 20 ms; BM_PrecisionMapExact, and the table
 // building BM_PrecisionEvaluator and BM_CodeVarianceTable of the "exact" model) and
-// BM_Optimize (3 beacons on the EUROBOT band, p95 objective, <= 10 s).
+// BM_Optimize (3 beacons on the EUROBOT band, p95 objective, <= 10 s); BM_PrecisionMapThreads
+// and BM_Optimize on 1 and 2 threads (all cores: map <= 5 ms, optimize >= 1.8x on 2 cores).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -11,6 +12,7 @@
 #include "engine/pose.h"
 #include "engine/precision_map.h"
 #include "engine/statistics.h"
+#include "engine/thread_pool.h"
 #include "engine/onboard/total.h"
 #include "engine/onboard/units.h"
 
@@ -84,6 +86,24 @@ void BM_PrecisionMapExact(benchmark::State& state) { PrecisionMapOf(state, Beari
 BENCHMARK(BM_PrecisionMap)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PrecisionMapExact)->Unit(benchmark::kMillisecond);
 
+// the same map with its rows on N threads (a pool kept across maps, as in beams map and the
+// placement search): real time is the figure.
+void BM_PrecisionMapThreads(benchmark::State& state) {
+  const SceneDef scene = DefaultScene();
+  const PrecisionEvaluator eval(scene, PrecisionMapOptions{});
+  std::vector<Eigen::Vector2d> beacons;
+  for (const BeaconDef& b : scene.beacons) beacons.push_back(b.pos_m);
+  PrecisionMap map;
+  ThreadPool pool(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    eval.Compute(beacons.data(), &map, &pool);
+    benchmark::DoNotOptimize(map.summary);
+  }
+  state.SetLabel(std::to_string(map.nx) + " x " + std::to_string(map.ny) + " cells, " +
+                 std::to_string(pool.threads()) + " threads");
+}
+BENCHMARK(BM_PrecisionMapThreads)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // the evaluator's per-beacon tables against distance (once per map): 0 bound, 1 exact (the
 // code tables behind the exact model are built on first use and shared, see BM_CodeVarianceTable).
 void BM_PrecisionEvaluator(benchmark::State& state) {
@@ -106,16 +126,25 @@ void BM_CodeVarianceTable(benchmark::State& state) {
 }
 BENCHMARK(BM_CodeVarianceTable)->Unit(benchmark::kMillisecond);
 
+// args: beacons, threads.
 void BM_Optimize(benchmark::State& state) {
   const SceneDef scene = DefaultScene();
   PlacementOptions options;
   options.beacons = static_cast<int>(state.range(0));
+  options.threads = static_cast<int>(state.range(1));
   for (auto _ : state) {
     const PlacementResult r = OptimizePlacement(scene, options);
     benchmark::DoNotOptimize(r.best.objective_mm);
   }
 }
-BENCHMARK(BM_Optimize)->Arg(3)->Arg(4)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_Optimize)
+    ->Args({3, 1})
+    ->Args({3, 2})
+    ->Args({4, 1})
+    ->Args({4, 2})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace beams

@@ -18,11 +18,12 @@ add_library(beams_engine STATIC
   statistics.cpp
   study.cpp
   sweep.cpp
+  thread_pool.cpp
   track.cpp
   trajectory.cpp
 )
 add_library(beams::engine ALIAS beams_engine)
 target_include_directories(beams_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(beams_engine
-  PUBLIC beams::onboard Eigen3::Eigen
+  PUBLIC beams::onboard Eigen3::Eigen Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json beams_warnings)

@@ -4,11 +4,13 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <memory>
 
 #include "engine/onboard/code.h"
 #include "engine/optics.h"
 #include "engine/pose.h"
 #include "engine/sweep.h"
+#include "engine/thread_pool.h"
 #include "engine/onboard/units.h"
 
 namespace beams {
@@ -178,7 +180,6 @@ class Scorer {
   }
 
   double Score(const std::vector<Eigen::Vector2d>& beacons) {
-    ++evaluations_;
     int violations = 0;
     for (size_t a = 0; a < beacons.size(); ++a)
       for (size_t b = 0; b < beacons.size(); ++b)
@@ -198,7 +199,6 @@ class Scorer {
     const double worst = CircleCrossesTable(scene_, beacons) ? cap_mm : Objective(objective_, map_, cap_mm, &scratch_);
     return worst + 1e-6 * Objective(PlacementObjective::kP95, map_, cap_mm, &scratch_);
   }
-  int evaluations() const { return evaluations_; }
 
   static PrecisionMapOptions MapOptions(const SceneDef& scene, double grid_m, double collision_margin_rad) {
     PrecisionMapOptions o = PrecisionMapOptionsFrom(scene);
@@ -214,34 +214,55 @@ class Scorer {
   PrecisionMap map_;
   std::vector<Eigen::Vector2d> border_;
   std::vector<double> scratch_;
-  int evaluations_ = 0;
 };
 
+// the search, its placements scored on the pool's threads (one scorer each); every
+// decision is taken in the order of the sequential search, so the result and the number of
+// evaluations do not depend on the number of threads.
 struct Search {
   const SceneDef& scene;
   const PlacementDef& def;
   const std::vector<Eigen::Vector2d>& candidates;
-  Scorer& scorer;
+  std::vector<std::unique_ptr<Scorer>>& scorers;  // one per thread of the pool
+  ThreadPool& pool;
   std::function<bool()> keep_going;  // false: stop where the search is (x and score agree)
+  int evaluations = 0;
+  std::vector<std::vector<Eigen::Vector2d>> trials{};  // per thread
+  std::vector<double> scores{};
+
+  // the scores of the placements x with beacon b at each of `spots` (NaN where skip[k]).
+  void ScoreAll(const std::vector<Eigen::Vector2d>& x, size_t b, const std::vector<Eigen::Vector2d>& spots,
+                const std::vector<bool>& skip) {
+    trials.resize(scorers.size());
+    scores.assign(spots.size(), NAN);
+    pool.For(spots.size(), [&](size_t k, int w) {
+      if (skip[k]) return;
+      std::vector<Eigen::Vector2d>& y = trials[static_cast<size_t>(w)];
+      y = x;
+      y[b] = spots[k];
+      scores[k] = scorers[static_cast<size_t>(w)]->Score(y);
+    });
+  }
 
   // coordinate descent over the candidates, from `x` (score `*score`).
   void Descend(std::vector<Eigen::Vector2d>* x, double* score, int max_sweeps) {
+    std::vector<bool> skip(candidates.size());
     for (int sweep = 0; sweep < max_sweeps; ++sweep) {
       bool improved = false;
       for (size_t b = 0; b < x->size(); ++b) {
-        const Eigen::Vector2d keep = (*x)[b];
-        Eigen::Vector2d best = keep;
-        for (const Eigen::Vector2d& c : candidates) {
+        for (size_t k = 0; k < candidates.size(); ++k) skip[k] = Occupied(*x, candidates[k], b);
+        ScoreAll(*x, b, candidates, skip);
+        Eigen::Vector2d best = (*x)[b];
+        for (size_t k = 0; k < candidates.size(); ++k) {
           if (!keep_going()) {
             (*x)[b] = best;
             return;
           }
-          if (Occupied(*x, c, b)) continue;
-          (*x)[b] = c;
-          const double s = scorer.Score(*x);
-          if (s < *score * (1.0 - 1e-12)) {
-            *score = s;
-            best = c;
+          if (skip[k]) continue;
+          ++evaluations;
+          if (scores[k] < *score * (1.0 - 1e-12)) {
+            *score = scores[k];
+            best = candidates[k];
             improved = true;
           }
         }
@@ -251,27 +272,44 @@ struct Search {
     }
   }
 
-  // shrinking pattern search in the region's own coordinates.
+  // shrinking pattern search in the region's own coordinates: the first of the four moves
+  // that improves is taken; as many moves as threads are scored at once (from the same
+  // placement; those after a taken move are scored again from the new one).
   void Polish(std::vector<Eigen::Vector2d>* x, double* score, double step_m) {
     if (def.region == PlacementRegion::kCandidates) return;
+    const int batch = pool.threads();
+    std::vector<Eigen::Vector2d> moves;
+    std::vector<bool> skip;
     for (double step = step_m; step >= kFinestStep_m * (1.0 - 1e-9); step *= 0.5) {
       bool improved = true;
       while (improved) {
         improved = false;
         for (size_t b = 0; b < x->size(); ++b) {
-          for (int dir = 0; dir < 4; ++dir) {
-            if (!keep_going()) return;
-            const Eigen::Vector2d keep = (*x)[b];
-            Eigen::Vector2d moved;
-            if (!Move(keep, dir, step, &moved) || Occupied(*x, moved, b)) continue;
-            (*x)[b] = moved;
-            const double s = scorer.Score(*x);
-            if (s < *score * (1.0 - 1e-12)) {
-              *score = s;
-              improved = true;
-            } else {
-              (*x)[b] = keep;
+          int dir = 0;
+          while (dir < 4) {
+            const int end = std::min(4, dir + batch);
+            moves.assign(static_cast<size_t>(end - dir), Eigen::Vector2d::Zero());
+            skip.assign(moves.size(), true);
+            for (int d = dir; d < end; ++d) {
+              const size_t k = static_cast<size_t>(d - dir);
+              skip[k] = !Move((*x)[b], d, step, &moves[k]) || Occupied(*x, moves[k], b);
             }
+            ScoreAll(*x, b, moves, skip);
+            int next = end;
+            for (int d = dir; d < end; ++d) {
+              if (!keep_going()) return;
+              const size_t k = static_cast<size_t>(d - dir);
+              if (skip[k]) continue;
+              ++evaluations;
+              if (scores[k] < *score * (1.0 - 1e-12)) {
+                *score = scores[k];
+                (*x)[b] = moves[k];
+                improved = true;
+                next = d + 1;
+                break;
+              }
+            }
+            dir = next;
           }
         }
       }
@@ -372,6 +410,7 @@ bool PlacementOptions::Validate(std::string* why) const {
   if (!(final_grid_m >= 0.001 && final_grid_m <= 1.0)) return fail("final grid: expected 1 mm to 1 m");
   if (!(candidate_step_m >= 0.005 && candidate_step_m <= 1.0)) return fail("candidate step: expected 5 mm to 1 m");
   if (max_sweeps < 1 || starts < 0) return fail("sweeps >= 1 and starts >= 0");
+  if (threads < 0) return fail("threads: expected >= 0 (0: every hardware thread)");
   if (!(collision_margin_rad >= 0.0 && collision_margin_rad <= DegToRad(10.0))) return fail("collision margin: expected 0 to 10 deg");
   return true;
 }
@@ -405,13 +444,16 @@ SceneDef WithBeacons(const SceneDef& scene, const std::vector<Eigen::Vector2d>& 
   return s;
 }
 
-PlacementScore ScorePlacement(const SceneDef& scene, const std::vector<Eigen::Vector2d>& beacons_m,
-                              PlacementObjective objective, double grid_m, double collision_margin_rad) {
+namespace {
+
+// ScorePlacement with the map and the points spread over `pool`.
+PlacementScore ScoreOn(const SceneDef& scene, const std::vector<Eigen::Vector2d>& beacons_m,
+                       PlacementObjective objective, double grid_m, double collision_margin_rad, ThreadPool* pool) {
   const SceneDef s = WithBeacons(scene, beacons_m);
   PlacementScore score;
   const PrecisionEvaluator eval(s, Scorer::MapOptions(s, grid_m, collision_margin_rad));
   PrecisionMap map;
-  eval.Compute(beacons_m.data(), &map);
+  eval.Compute(beacons_m.data(), &map, pool);
   score.summary = map.summary;
   std::vector<double> scratch;
   const double cap_mm = 1e3 * eval.options().singular_sigma_m;
@@ -426,17 +468,28 @@ PlacementScore ScorePlacement(const SceneDef& scene, const std::vector<Eigen::Ve
   const std::vector<Eigen::Vector2d> border = BorderPoints(s, kBorderSamplesPerM);
   points.insert(points.end(), border.begin(), border.end());
   const double sep = SeparationAngle_rad(s.sensor);
+  // the fewest beacons in view and the smallest margin, per block of points (minima: the
+  // same whatever the blocks' order).
+  constexpr size_t kBlock = 1024;
+  const size_t blocks = (points.size() + kBlock - 1) / kBlock;
+  std::vector<int> block_visible(blocks, static_cast<int>(s.beacons.size()));
+  std::vector<double> block_margin(blocks, INFINITY);
+  pool->For(blocks, [&](size_t k, int) {
+    for (size_t i = k * kBlock; i < std::min(points.size(), (k + 1) * kBlock); ++i) {
+      Pose2 pose;
+      pose.pos_m = points[i];
+      const std::vector<BeaconView> views = ViewBeacons(s, pose);
+      int visible = 0;
+      for (const BeaconView& v : views) visible += v.in_range() ? 1 : 0;
+      for (const ViewPair& pair : PairsInRange(views, sep)) block_margin[k] = std::min(block_margin[k], pair.margin_rad);
+      block_visible[k] = std::min(block_visible[k], visible);
+    }
+  });
   score.min_visible = static_cast<int>(s.beacons.size());
   score.min_separation_margin_rad = INFINITY;
-  for (const Eigen::Vector2d& p : points) {
-    Pose2 pose;
-    pose.pos_m = p;
-    const std::vector<BeaconView> views = ViewBeacons(s, pose);
-    int visible = 0;
-    for (const BeaconView& v : views) visible += v.in_range() ? 1 : 0;
-    for (const ViewPair& pair : PairsInRange(views, sep))
-      score.min_separation_margin_rad = std::min(score.min_separation_margin_rad, pair.margin_rad);
-    score.min_visible = std::min(score.min_visible, visible);
+  for (size_t k = 0; k < blocks; ++k) {
+    score.min_visible = std::min(score.min_visible, block_visible[k]);
+    score.min_separation_margin_rad = std::min(score.min_separation_margin_rad, block_margin[k]);
   }
   bool ray = false;
   for (size_t a = 0; a < beacons_m.size(); ++a)
@@ -449,6 +502,14 @@ PlacementScore ScorePlacement(const SceneDef& scene, const std::vector<Eigen::Ve
   else if (map.summary.too_few_cells > 0) score.violation = "fewer than 3 usable beacons somewhere on the table";
   score.feasible = score.violation.empty();
   return score;
+}
+
+}  // namespace
+
+PlacementScore ScorePlacement(const SceneDef& scene, const std::vector<Eigen::Vector2d>& beacons_m,
+                              PlacementObjective objective, double grid_m, double collision_margin_rad, int threads) {
+  ThreadPool pool(threads);
+  return ScoreOn(scene, beacons_m, objective, grid_m, collision_margin_rad, &pool);
 }
 
 PlacementResult OptimizePlacement(const SceneDef& scene, const PlacementOptions& options, const ProgressFn& progress) {
@@ -505,7 +566,10 @@ PlacementResult OptimizePlacement(const SceneDef& scene, const PlacementOptions&
   }
   work = WithBeacons(work, start);
 
-  Scorer scorer(work, options.objective, options.search_grid_m, options.collision_margin_rad);
+  ThreadPool pool(options.threads);
+  std::vector<std::unique_ptr<Scorer>> scorers;
+  for (int w = 0; w < pool.threads(); ++w)
+    scorers.push_back(std::make_unique<Scorer>(work, options.objective, options.search_grid_m, options.collision_margin_rad));
   // progress: the starts searched so far, of starts_total.
   int64_t starts_done = 0, starts_total = 1;
   bool stopped = false;
@@ -513,7 +577,7 @@ PlacementResult OptimizePlacement(const SceneDef& scene, const PlacementOptions&
     stopped = stopped || (progress && !progress(starts_done, starts_total));
     return !stopped;
   };
-  Search search{work, work.placement, candidates, scorer, keep_going};
+  Search search{work, work.placement, candidates, scorers, pool, keep_going};
   // starts: the scene's placement when it is inside the region, then spreads of the
   // candidates rotated by a fraction of their spacing.
   std::vector<std::vector<Eigen::Vector2d>> starts;
@@ -543,7 +607,7 @@ PlacementResult OptimizePlacement(const SceneDef& scene, const PlacementOptions&
     while (true) {
       std::vector<Eigen::Vector2d> x;
       for (size_t i : idx) x.push_back(candidates[i]);
-      found.emplace_back(scorer.Score(x), x);
+      found.emplace_back(0.0, x);
       // next combination in lexicographic order.
       int k = n - 1;
       while (k >= 0 && idx[static_cast<size_t>(k)] == nc - static_cast<size_t>(n - k)) --k;
@@ -551,10 +615,13 @@ PlacementResult OptimizePlacement(const SceneDef& scene, const PlacementOptions&
       ++idx[static_cast<size_t>(k)];
       for (size_t j = static_cast<size_t>(k) + 1; j < idx.size(); ++j) idx[j] = idx[j - 1] + 1;
     }
+    pool.For(found.size(), [&](size_t k, int w) { found[k].first = scorers[static_cast<size_t>(w)]->Score(found[k].second); });
+    search.evaluations += static_cast<int>(found.size());
   }
   for (std::vector<Eigen::Vector2d> x : starts) {
     if (!keep_going()) break;
-    double score = scorer.Score(x);
+    double score = scorers[0]->Score(x);
+    ++search.evaluations;
     search.Descend(&x, &score, options.max_sweeps);
     search.Polish(&x, &score, 0.5 * options.candidate_step_m);
     found.emplace_back(score, x);
@@ -565,17 +632,16 @@ PlacementResult OptimizePlacement(const SceneDef& scene, const PlacementOptions&
 
   std::vector<Eigen::Vector2d> original;
   for (const BeaconDef& b : scene.beacons) original.push_back(b.pos_m);
-  r.original = ScorePlacement(scene, original, options.objective, options.final_grid_m, options.collision_margin_rad);
+  r.original = ScoreOn(scene, original, options.objective, options.final_grid_m, options.collision_margin_rad, &pool);
   r.start_m = start;
-  r.start = ScorePlacement(work, start, options.objective, options.final_grid_m, options.collision_margin_rad);
+  r.start = ScoreOn(work, start, options.objective, options.final_grid_m, options.collision_margin_rad, &pool);
   const bool start_ok = start_in_region && r.start.feasible;
   r.best_m = start;
   r.best = r.start;
   // the best local optimum that passes the fine check and beats the start (never worse).
   for (const auto& [score, x] : found) {
     if (score >= kInfeasible) break;
-    const PlacementScore fine =
-        ScorePlacement(work, x, options.objective, options.final_grid_m, options.collision_margin_rad);
+    const PlacementScore fine = ScoreOn(work, x, options.objective, options.final_grid_m, options.collision_margin_rad, &pool);
     if (!fine.feasible) continue;
     if (!start_ok || fine.objective_mm < r.start.objective_mm) {
       r.best_m = x;
@@ -583,7 +649,7 @@ PlacementResult OptimizePlacement(const SceneDef& scene, const PlacementOptions&
     }
     break;
   }
-  r.evaluations = scorer.evaluations();
+  r.evaluations = search.evaluations;
   r.stopped = stopped;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!r.best.feasible) {

@@ -35,6 +35,7 @@ struct PlacementOptions {
   int max_sweeps = 6;            // coordinate-descent sweeps per start
   int starts = 4;                // deterministic starting placements besides the scene's
   double collision_margin_rad = 0.0;  // keep every pair's bearing gap this far above the collision limit
+  int threads = 1;               // worker threads (0: every hardware thread); the result is the same on any
 
   bool Validate(std::string* why) const;
 };
@@ -55,9 +56,10 @@ struct PlacementScore {
 
 // constraints and objective of one placement on a grid of `grid_m` (plus the table border
 // every mm for collisions); with kMax and 3 beacons whose circle crosses the table, the
-// objective is singular_sigma_m.
+// objective is singular_sigma_m. On `threads` threads (0: every hardware thread).
 PlacementScore ScorePlacement(const SceneDef& scene, const std::vector<Eigen::Vector2d>& beacons_m,
-                              PlacementObjective objective, double grid_m, double collision_margin_rad = 0.0);
+                              PlacementObjective objective, double grid_m, double collision_margin_rad = 0.0,
+                              int threads = 1);
 
 enum class PlacementStatus { kOk, kInvalidRegion, kInvalidOptions, kNoFeasible };
 const char* ToString(PlacementStatus status);

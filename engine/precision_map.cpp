@@ -6,6 +6,7 @@
 #include "engine/grid.h"
 #include "engine/optics.h"
 #include "engine/pose.h"
+#include "engine/thread_pool.h"
 #include "engine/onboard/units.h"
 
 namespace beams {
@@ -151,7 +152,7 @@ uint8_t PrecisionEvaluator::Cell(const Eigen::Vector2d& p, const Eigen::Vector2d
   return flags;
 }
 
-void PrecisionEvaluator::Compute(const Eigen::Vector2d* beacons_m, PrecisionMap* map) const {
+void PrecisionEvaluator::Compute(const Eigen::Vector2d* beacons_m, PrecisionMap* map, ThreadPool* pool) const {
   map->origin_m = Eigen::Vector2d(0.0, 0.0);
   map->cell_m = options_.cell_m;
   map->nx = nx_;
@@ -160,15 +161,18 @@ void PrecisionEvaluator::Compute(const Eigen::Vector2d* beacons_m, PrecisionMap*
   map->values_mm.resize(cells);
   map->heading_deg.resize(cells);
   map->flags.resize(cells);
-  for (int j = 0; j < ny_; ++j) {
+  auto row = [&](size_t j, int) {
     for (int i = 0; i < nx_; ++i) {
-      const size_t k = static_cast<size_t>(j) * nx_ + i;
+      const size_t k = j * static_cast<size_t>(nx_) + static_cast<size_t>(i);
       double semi, heading;
-      map->flags[k] = Cell(map->CellCentre(i, j), beacons_m, &semi, &heading);
+      map->flags[k] = Cell(map->CellCentre(i, static_cast<int>(j)), beacons_m, &semi, &heading);
       map->values_mm[k] = 1e3 * semi;
       map->heading_deg[k] = RadToDeg(heading);
     }
-  }
+  };
+  if (pool) pool->For(static_cast<size_t>(ny_), row);
+  else
+    for (size_t j = 0; j < static_cast<size_t>(ny_); ++j) row(j, 0);
   map->summary = Summarise(*map, options_.threshold_m, &scratch_);
 }
 
@@ -215,12 +219,13 @@ PrecisionSummary Summarise(const PrecisionMap& map, double threshold_m, std::vec
   return s;
 }
 
-PrecisionMap ComputePrecisionMap(const SceneDef& scene, const PrecisionMapOptions& options) {
+PrecisionMap ComputePrecisionMap(const SceneDef& scene, const PrecisionMapOptions& options, int threads) {
   const PrecisionEvaluator eval(scene, options);
   std::vector<Eigen::Vector2d> beacons;
   for (const BeaconDef& b : scene.beacons) beacons.push_back(b.pos_m);
   PrecisionMap map;
-  eval.Compute(beacons.data(), &map);
+  ThreadPool pool(threads);
+  eval.Compute(beacons.data(), &map, &pool);
   return map;
 }
 

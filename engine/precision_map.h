@@ -24,6 +24,8 @@
 
 namespace beams {
 
+class ThreadPool;
+
 // bit flags of one cell.
 enum PrecisionCellFlag : uint8_t {
   kCellOk = 0,
@@ -89,8 +91,9 @@ class PrecisionEvaluator {
   // returns the flags and writes the semi-major axis (m) and heading sigma (rad).
   uint8_t Cell(const Eigen::Vector2d& p, const Eigen::Vector2d* beacons_m, double* semi_major_m,
                double* heading_sigma_rad) const;
-  // the whole grid over the table into *map (buffers reused), summary included.
-  void Compute(const Eigen::Vector2d* beacons_m, PrecisionMap* map) const;
+  // the whole grid over the table into *map (buffers reused), summary included; the rows
+  // spread over `pool` when given (the same numbers on any number of threads).
+  void Compute(const Eigen::Vector2d* beacons_m, PrecisionMap* map, ThreadPool* pool = nullptr) const;
 
   // the variance model of beacon b at a distance, from the table (linear interpolation
   // over 8192 samples up to the range: within 1e-5 relative of ObservationVariance_rad2
@@ -115,8 +118,8 @@ class PrecisionEvaluator {
   mutable std::vector<double> scratch_;
 };
 
-// the map of a scene with its own beacons.
-PrecisionMap ComputePrecisionMap(const SceneDef& scene, const PrecisionMapOptions& options);
+// the map of a scene with its own beacons, on `threads` threads (0: every hardware thread).
+PrecisionMap ComputePrecisionMap(const SceneDef& scene, const PrecisionMapOptions& options, int threads = 1);
 
 // summary statistics of a computed grid (used by Compute).
 PrecisionSummary Summarise(const PrecisionMap& map, double threshold_m, std::vector<double>* scratch);

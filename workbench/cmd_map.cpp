@@ -23,6 +23,7 @@ struct MapOptions {
   double sigma_deg = -1.0;    // < 0: the scene's
   std::string out_path;
   Format format = Format::kTable;
+  int threads = 0;  // 0: every hardware thread
 };
 
 // JSON: full precision, null when the value does not exist.
@@ -71,7 +72,7 @@ int RunMap(const MapOptions& opt) {
   std::string why;
   if (!o.Validate(&why)) throw InputError("map options: " + why);
   if (!GridFits(scene.table.width_m, scene.table.height_m, o.cell_m, &why)) throw InputError("--grid-mm: " + why);
-  const PrecisionMap map = ComputePrecisionMap(scene, o);
+  const PrecisionMap map = ComputePrecisionMap(scene, o, opt.threads);
   if (!opt.out_path.empty()) {
     const bool json = opt.out_path.size() > 5 && opt.out_path.ends_with(".json");
     WriteFileAtomically(opt.out_path, json ? GridJson(map) + "\n" : GridCsv(map));
@@ -117,6 +118,9 @@ void RegisterMap(CLI::App& app) {
                cmd->add_option("--sigma-deg", opt->sigma_deg, "one bearing sigma for every beacon instead of the model")
                    ->check(CLI::Range(0.0, 10.0));
                cmd->add_option("-o,--output", opt->out_path, "write the grid: CSV, or JSON when the name ends in .json");
+               cmd->add_option("--threads", opt->threads, "worker threads (0: all hardware threads; same output on any)")
+                   ->check(CLI::Range(0, 1024))
+                   ->default_val(0);
                AddFormatOption(cmd, &opt->format);
                return [opt] { return RunMap(*opt); };
              });

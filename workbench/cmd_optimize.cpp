@@ -24,6 +24,7 @@ struct OptimizeOptions {
   double collision_margin_deg = -1.0;  // < 0: the scene's
   std::string out_path;
   Format format = Format::kTable;
+  int threads = 0;  // 0: every hardware thread
 };
 
 // JSON: full precision, null when the value does not exist.
@@ -66,6 +67,7 @@ int RunOptimize(const OptimizeOptions& opt) {
   }
   if (opt.beacons != 0) po.beacons = opt.beacons;
   if (opt.collision_margin_deg >= 0.0) po.collision_margin_rad = DegToRad(opt.collision_margin_deg);
+  po.threads = opt.threads;
   std::string why;
   if (!po.Validate(&why)) throw InputError("--beacons/--objective/--collision-margin-deg: " + why);
   CatchInterrupt catching;
@@ -138,6 +140,9 @@ void RegisterOptimize(CLI::App& app) {
                                "the table (default: the scene's placement.collision_margin_deg, 0)")
                    ->check(CLI::Range(0.0, 10.0));
                cmd->add_option("-o,--output", opt->out_path, "write the optimised scene (JSON)");
+               cmd->add_option("--threads", opt->threads, "worker threads (0: all hardware threads; same output on any)")
+                   ->check(CLI::Range(0, 1024))
+                   ->default_val(0);
                AddFormatOption(cmd, &opt->format, false);
                return [opt] { return RunOptimize(*opt); };
              });
