@@ -43,15 +43,20 @@ RobotRun::RobotRun(const SceneDef& scene, int robot)
 void RobotRun::Match(const Detection& d) {
   // every window the detection overlaps; a rejected window spoils them all, an accepted one
   // goes to one: a window of the decoded beacon if any (direct first), else the nearest.
-  matches_.clear();
-  for (TurnRecord& rec : pending_) {
-    for (Observation& o : rec.observations) matches_.push_back(&o);
-    for (Observation& o : rec.extra) matches_.push_back(&o);
+  // (the windows in range and not occluded whose widened ticks overlap it, in scan order)
+  hits_.clear();
+  for (const TurnReach& turn : reach_) {
+    const std::vector<Reach>& r = turn.by_lo;
+    size_t k = static_cast<size_t>(
+        std::upper_bound(r.begin(), r.end(), d.tick_f, [](int64_t t, const Reach& e) { return t < e.lo; }) - r.begin());
+    while (k > 0 && r[k - 1].lo >= d.tick_r - turn.widest) {
+      --k;
+      if (r[k].hi >= d.tick_r) hits_.push_back(r[k]);
+    }
   }
-  std::erase_if(matches_, [&](const Observation* o) {
-    const WindowTruth& t = o->truth;
-    return !o->in_range || t.occluded || d.tick_f < t.tick_r - t.slack_ticks || d.tick_r > t.tick_f + t.slack_ticks;
-  });
+  std::sort(hits_.begin(), hits_.end(), [](const Reach& a, const Reach& b) { return a.order < b.order; });
+  matches_.clear();
+  for (const Reach& h : hits_) matches_.push_back(h.o);
   if (matches_.empty()) {
     if (!pending_.empty()) pending_.back().unmatched.push_back(d);
     return;
@@ -83,6 +88,7 @@ void RobotRun::Release(int64_t horizon_tick, std::vector<TurnRecord>* done) {
   while (!pending_.empty() && pending_end_.front() < horizon_tick) {
     done->push_back(std::move(pending_.front()));
     pending_.pop_front();
+    reach_.pop_front();
     pending_end_.erase(pending_end_.begin());
   }
 }
@@ -135,6 +141,17 @@ void RobotRun::Ingest(int turn, std::vector<TurnRecord>* done, std::vector<Edge>
   std::sort(rec.extra.begin(), rec.extra.end(),
             [](const Observation& a, const Observation& b) { return a.truth.time_s < b.truth.time_s; });
   pending_.push_back(std::move(rec));
+  TurnReach& reach = reach_.emplace_back();
+  auto add = [&](Observation& o) {
+    const uint64_t order = next_order_++;
+    const WindowTruth& t = o.truth;
+    if (!o.in_range || t.occluded) return;
+    reach.by_lo.push_back(Reach{t.tick_r - t.slack_ticks, t.tick_f + t.slack_ticks, order, &o});
+    reach.widest = std::max(reach.widest, reach.by_lo.back().hi - reach.by_lo.back().lo);
+  };
+  for (Observation& o : pending_.back().observations) add(o);
+  for (Observation& o : pending_.back().extra) add(o);
+  std::sort(reach.by_lo.begin(), reach.by_lo.end(), [](const Reach& a, const Reach& b) { return a.lo < b.lo; });
   pending_end_.push_back(end + static_cast<int64_t>(decoder_.def().timeout_ticks) + 1);
 
   detections_.clear();

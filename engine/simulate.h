@@ -72,6 +72,19 @@ class RobotRun {
   std::vector<Edge> edges_;
   std::vector<WindowTruth> truths_;
   std::vector<Detection> detections_;
+  // the windows of one pending turn a detection may overlap, by first tick (Match).
+  struct Reach {
+    int64_t lo = 0, hi = 0;  // the truth's ticks widened by its slack
+    uint64_t order = 0;      // position in the scan order (turns, then observations, then extra)
+    Observation* o = nullptr;
+  };
+  struct TurnReach {
+    std::vector<Reach> by_lo;
+    int64_t widest = 0;  // largest hi - lo
+  };
+  std::deque<TurnReach> reach_;  // one per pending turn
+  uint64_t next_order_ = 0;
+  std::vector<Reach> hits_;            // scratch of Match
   std::vector<Observation*> matches_;  // scratch of Match
   std::vector<TurnRecord> spare_;      // recycled records
 };

@@ -70,11 +70,16 @@ Fit Refine(const Pose2& start, const std::vector<BearingObservation>& obs, const
     const Eigen::Vector3d step = a.ldlt().solve(g);
     if (!step.allFinite()) break;
     const Pose2 trial = Moved(f.pose, step);
-    const double chi2 = Normal(trial, obs, use, nullptr, nullptr);
+    // the normal equations at the trial too: kept when it is taken (one atan2 per bearing).
+    Eigen::Matrix3d trial_h;
+    Eigen::Vector3d trial_g;
+    const double chi2 = Normal(trial, obs, use, &trial_h, &trial_g);
     const double size = std::hypot(step.x(), step.y(), step.z());
     if (chi2 <= f.chi2) {
       f.pose = trial;
-      f.chi2 = Normal(f.pose, obs, use, &h, &g);
+      f.chi2 = chi2;
+      h = trial_h;
+      g = trial_g;
       lambda = std::max(lambda * 0.1, 1e-15);
       if (size < opt.step_tolerance_m) {
         f.converged = true;
@@ -243,9 +248,15 @@ PoseEstimate EstimatePose(const std::vector<BearingObservation>& obs, const Pose
         Pose2 p;
         p.pos_m = t.pos_m;
         p.heading_rad = t.heading_rad;
-        const std::vector<bool> in = Gate(p, obs, gate);
-        const int count = Count(in);
-        const double chi2 = Normal(p, obs, in, nullptr, nullptr);
+        // the gate and chi2 over the bearings within it, one residual each.
+        int count = 0;
+        double chi2 = 0.0;
+        for (size_t m = 0; m < n; ++m) {
+          const double r = Residual(p, obs[m], nullptr);
+          if (!(std::abs(r) <= gate * std::sqrt(obs[m].variance_rad2))) continue;
+          ++count;
+          chi2 += 1.0 / obs[m].variance_rad2 * r * r;
+        }
         if (count > best_count || (count == best_count && chi2 < best_chi2)) {
           best_count = count;
           best_chi2 = chi2;
