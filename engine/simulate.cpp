@@ -18,21 +18,46 @@ const char* ToString(ObservationStatus status) {
   return "missed";
 }
 
+namespace {
+
+// an observation as new, its detection's buffers kept.
+void Reset(Observation* o) {
+  o->status = ObservationStatus::kMissed;
+  o->in_range = false;
+  o->truth = WindowTruth{};
+  o->error_rad = 0.0;
+  Detection& d = o->detection;
+  d.tick_r = d.tick_f = 0;
+  d.phi_r_rad = d.phi_f_rad = d.phi_b_rad = d.phi_w_rad = 0.0;
+  d.id = -1;
+  d.status = DetectionStatus::kUnknown;
+  d.bursts = d.bad_durations = 0;
+  d.code_hits.clear();
+  d.reason.clear();
+}
+
+}  // namespace
+
 RobotRun::RobotRun(const SceneDef& scene, int robot)
     : scene_(scene), robot_(robot), sweep_(scene, robot), decoder_(MakeDecoderDef(scene)) {}
 
 void RobotRun::Match(const Detection& d) {
   // every window the detection overlaps; a rejected window spoils them all, an accepted one
   // goes to one: a window of the decoded beacon if any (direct first), else the nearest.
-  matches_.clear();
-  for (TurnRecord& rec : pending_) {
-    for (Observation& o : rec.observations) matches_.push_back(&o);
-    for (Observation& o : rec.extra) matches_.push_back(&o);
+  // (the windows in range and not occluded whose widened ticks overlap it, in scan order)
+  hits_.clear();
+  for (const TurnReach& turn : reach_) {
+    const std::vector<Reach>& r = turn.by_lo;
+    size_t k = static_cast<size_t>(
+        std::upper_bound(r.begin(), r.end(), d.tick_f, [](int64_t t, const Reach& e) { return t < e.lo; }) - r.begin());
+    while (k > 0 && r[k - 1].lo >= d.tick_r - turn.widest) {
+      --k;
+      if (r[k].hi >= d.tick_r) hits_.push_back(r[k]);
+    }
   }
-  std::erase_if(matches_, [&](const Observation* o) {
-    const WindowTruth& t = o->truth;
-    return !o->in_range || t.occluded || d.tick_f < t.tick_r - t.slack_ticks || d.tick_r > t.tick_f + t.slack_ticks;
-  });
+  std::sort(hits_.begin(), hits_.end(), [](const Reach& a, const Reach& b) { return a.order < b.order; });
+  matches_.clear();
+  for (const Reach& h : hits_) matches_.push_back(h.o);
   if (matches_.empty()) {
     if (!pending_.empty()) pending_.back().unmatched.push_back(d);
     return;
@@ -64,6 +89,7 @@ void RobotRun::Release(int64_t horizon_tick, std::vector<TurnRecord>* done) {
   while (!pending_.empty() && pending_end_.front() < horizon_tick) {
     done->push_back(std::move(pending_.front()));
     pending_.pop_front();
+    reach_.pop_front();
     pending_end_.erase(pending_end_.begin());
   }
 }
@@ -86,6 +112,13 @@ void RobotRun::Step(std::vector<TurnRecord>* done, std::vector<Edge>* edges) {
 
 void RobotRun::Ingest(int turn, std::vector<TurnRecord>* done, std::vector<Edge>* edges) {
   TurnRecord rec;
+  if (!spare_.empty()) {
+    rec = std::move(spare_.back());
+    spare_.pop_back();
+    for (Observation& o : rec.observations) Reset(&o);
+    rec.extra.clear();
+    rec.unmatched.clear();
+  }
   rec.turn = turn;
   rec.robot = robot_;
   rec.start_s = sweep_.TurnStart_s(turn);
@@ -109,6 +142,17 @@ void RobotRun::Ingest(int turn, std::vector<TurnRecord>* done, std::vector<Edge>
   std::sort(rec.extra.begin(), rec.extra.end(),
             [](const Observation& a, const Observation& b) { return a.truth.time_s < b.truth.time_s; });
   pending_.push_back(std::move(rec));
+  TurnReach& reach = reach_.emplace_back();
+  auto add = [&](Observation& o) {
+    const uint64_t order = next_order_++;
+    const WindowTruth& t = o.truth;
+    if (!o.in_range || t.occluded) return;
+    reach.by_lo.push_back(Reach{t.tick_r - t.slack_ticks, t.tick_f + t.slack_ticks, order, &o});
+    reach.widest = std::max(reach.widest, reach.by_lo.back().hi - reach.by_lo.back().lo);
+  };
+  for (Observation& o : pending_.back().observations) add(o);
+  for (Observation& o : pending_.back().extra) add(o);
+  std::sort(reach.by_lo.begin(), reach.by_lo.end(), [](const Reach& a, const Reach& b) { return a.lo < b.lo; });
   pending_end_.push_back(end + static_cast<int64_t>(decoder_.def().timeout_ticks) + 1);
 
   detections_.clear();
@@ -156,9 +200,10 @@ int64_t RunScene(const SceneDef& scene, int64_t turns, const std::function<void(
     while (true) {
       for (const auto& q : ready)
         if (q.empty()) return;
-      for (auto& q : ready) {
-        on_turn(q.front());
-        q.pop_front();
+      for (size_t r = 0; r < robots; ++r) {
+        on_turn(ready[r].front());
+        runs[r].Recycle(std::move(ready[r].front()));  // its buffers serve a later turn
+        ready[r].pop_front();
       }
     }
   };

@@ -26,6 +26,7 @@ struct OptimizeOptions {
   std::string out_path;
   std::string render_path;  // the comparison figure: the scene's placement against the optimum
   Format format = Format::kTable;
+  int threads = 0;  // 0: every hardware thread
 };
 
 // JSON: full precision, null when the value does not exist.
@@ -68,6 +69,7 @@ int RunOptimize(const OptimizeOptions& opt) {
   }
   if (opt.beacons != 0) po.beacons = opt.beacons;
   if (opt.collision_margin_deg >= 0.0) po.collision_margin_rad = DegToRad(opt.collision_margin_deg);
+  po.threads = opt.threads;
   std::string why;
   if (!po.Validate(&why)) throw InputError("--beacons/--objective/--collision-margin-deg: " + why);
   // the figure compares the two scene files: the optimum must be written.
@@ -158,6 +160,9 @@ void RegisterOptimize(CLI::App& app) {
                cmd->add_option("--render", opt->render_path,
                                "with -o: a PNG of the scene's placement and the optimum side by side on one colour "
                                "scale, and their difference (as render --compare)");
+               cmd->add_option("--threads", opt->threads, "worker threads (0: all hardware threads; same output on any)")
+                   ->check(CLI::Range(0, 1024))
+                   ->default_val(0);
                AddFormatOption(cmd, &opt->format, false);
                return [opt] { return RunOptimize(*opt); };
              });

@@ -191,8 +191,8 @@ int RunSimulate(const SimulateOptions& opt) {
       for (const Edge& e : edges) WriteCaptureEdge(capture->stream(), e);
     };
   }
-  hooks.progress = [&](int64_t done, int64_t) {
-    progress.Set(done);
+  hooks.progress = [&](int64_t done, int64_t total) {
+    if (done % 256 == 0 || done == total) progress.Set(done);  // a clock read per call
     return !Interrupted();
   };
   const int64_t turns = RunScene(scene, opt.turns, on_turn, hooks);
