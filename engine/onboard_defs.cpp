@@ -9,6 +9,7 @@ DecoderDef MakeDecoderDef(const SceneDef& scene) {
   d.timeout_ticks = s.separation_bits * d.bit_ticks;
   d.bit_tolerance = s.bit_tolerance;
   d.min_code_hits = s.min_code_hits;
+  d.min_window_bits = s.min_window_bits;
   d.steps_per_turn = s.steps_per_turn;
   d.zero_reference_rad = s.zero_reference_rad;
   for (const BeaconDef& b : scene.beacons) d.codes.push_back(b.code);

@@ -40,6 +40,8 @@ void ParseNoise(JsonReader r, NoiseDef* d) {
   d->fall_sigma_rad = DegToRad(r.Number("fall_sigma_deg", RadToDeg(d->fall_sigma_rad), 0.0, 10.0));
   d->reference_window_rad = DegToRad(r.PositiveNumber("reference_window_deg", RadToDeg(d->reference_window_rad)));
   d->window_exponent = r.Number("window_exponent", d->window_exponent, 0.0, 4.0);
+  d->saturation_window_rad =
+      DegToRad(r.Number("saturation_window_deg", RadToDeg(d->saturation_window_rad), 0.0, 180.0));
   d->edge_rise_jitter_s = UsToS(r.Number("edge_rise_jitter_us", SToUs(d->edge_rise_jitter_s), 0.0, 100.0));
   d->edge_fall_jitter_s = UsToS(r.Number("edge_fall_jitter_us", SToUs(d->edge_fall_jitter_s), 0.0, 100.0));
   r.Finish();
@@ -50,6 +52,8 @@ void ParseAgc(JsonReader r, AgcDef* d) {
   d->fall_delay_s = UsToS(r.Number("fall_delay_us", SToUs(d->fall_delay_s), 0.0, 1e4));
   d->reference_window_rad = DegToRad(r.PositiveNumber("reference_window_deg", RadToDeg(d->reference_window_rad)));
   d->window_exponent = r.Number("window_exponent", d->window_exponent, 0.0, 4.0);
+  d->saturation_window_rad =
+      DegToRad(r.Number("saturation_window_deg", RadToDeg(d->saturation_window_rad), 0.0, 180.0));
   r.Finish();
 }
 
@@ -61,6 +65,7 @@ void ParseSensor(JsonReader r, SensorDef* d) {
   d->separation_bits = r.Number("separation_bits", d->separation_bits, 1.0, 1000.0);
   d->bit_tolerance = r.Number("bit_tolerance", d->bit_tolerance, 0.05, 0.49);
   d->min_code_hits = r.Integer("min_code_hits", d->min_code_hits, 1, 1000);
+  d->min_window_bits = r.Number("min_window_bits", d->min_window_bits, 0.0, 1e6);
   d->lens_area_m2 = Mm2ToM2(r.PositiveNumber("lens_area_mm2", d->lens_area_m2 * 1e6));
   d->threshold_w = r.PositiveNumber("threshold_nw", d->threshold_w * 1e9) * 1e-9;
   d->fov_sigma_rad = DegToRad(r.Number("fov_sigma_deg", RadToDeg(d->fov_sigma_rad), 0.01, 45.0));
@@ -499,6 +504,7 @@ std::string SceneToJson(const SceneDef& s) {
   sensor["separation_bits"] = d.separation_bits;
   sensor["bit_tolerance"] = d.bit_tolerance;
   sensor["min_code_hits"] = d.min_code_hits;
+  sensor["min_window_bits"] = d.min_window_bits;
   sensor["lens_area_mm2"] = Clean(d.lens_area_m2 * 1e6);
   sensor["threshold_nw"] = Clean(d.threshold_w * 1e9);
   sensor["fov_sigma_deg"] = Clean(RadToDeg(d.fov_sigma_rad));
@@ -514,12 +520,14 @@ std::string SceneToJson(const SceneDef& s) {
                      {"fall_sigma_deg", Clean(RadToDeg(d.noise.fall_sigma_rad))},
                      {"reference_window_deg", Clean(RadToDeg(d.noise.reference_window_rad))},
                      {"window_exponent", d.noise.window_exponent},
+                     {"saturation_window_deg", Clean(RadToDeg(d.noise.saturation_window_rad))},
                      {"edge_rise_jitter_us", Clean(SToUs(d.noise.edge_rise_jitter_s))},
                      {"edge_fall_jitter_us", Clean(SToUs(d.noise.edge_fall_jitter_s))}};
   sensor["agc"] = {{"rise_delay_us", Clean(SToUs(d.agc.rise_delay_s))},
                    {"fall_delay_us", Clean(SToUs(d.agc.fall_delay_s))},
                    {"reference_window_deg", Clean(RadToDeg(d.agc.reference_window_rad))},
-                   {"window_exponent", d.agc.window_exponent}};
+                   {"window_exponent", d.agc.window_exponent},
+                   {"saturation_window_deg", Clean(RadToDeg(d.agc.saturation_window_rad))}};
   j["sensor"] = sensor;
   nlohmann::ordered_json beacons = nlohmann::ordered_json::array();
   for (const BeaconDef& b : s.beacons) {

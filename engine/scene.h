@@ -55,7 +55,9 @@ struct ReceiverDef {
 };
 
 // natural noise: the threshold crossings at the window edges move; the rising one more
-// (section VII-E). Sigma scales as (reference_window / window)^window_exponent.
+// (section VII-E). Sigma scales as (reference_window / max(window, saturation_window))^
+// window_exponent: below the saturation window the AGC is at its highest gain and the
+// jitter stops growing (docs/model.md "A physical range limit").
 // Calibrated on Ck alone (docs/validation.md): std(Phi_b) = 0.0627 deg (var 3.93e-3 deg^2,
 // Table II) at the smallest window of the paper's protocol (4 mW at 1 m, 3.29 deg) and
 // 0.023 deg at the largest (150 mW, 8.37 deg), section VIII; rise:fall sigma kept at 2:1.
@@ -64,12 +66,14 @@ struct NoiseDef {
   double fall_sigma_rad = 0.0752 * 3.14159265358979323846 / 180.0;
   double reference_window_rad = 2.5 * 3.14159265358979323846 / 180.0;
   double window_exponent = 1.07;
+  double saturation_window_rad = 3.29 * 3.14159265358979323846 / 180.0;
   double edge_rise_jitter_s = 0.6e-6;  // every interior rising edge
   double edge_fall_jitter_s = 0.3e-6;  // every interior falling edge
 };
 
 // AGC: the first and last edges of a window come late; delays scale as
-// (reference_window / window)^window_exponent (section VII-F). Calibrated on Ck alone
+// (reference_window / max(window, saturation_window))^window_exponent (section VII-F): the
+// gain, and with it the delay, is bounded (docs/model.md "A physical range limit"). Calibrated on Ck alone
 // (docs/validation.md): equal delays keep Ck's Phi_w unbiased (Table II) and make the bias
 // of Phi_b vary by 0.23 deg over the paper's windows (3.29-8.37 deg, VII-F).
 struct AgcDef {
@@ -77,6 +81,7 @@ struct AgcDef {
   double fall_delay_s = 138e-6;
   double reference_window_rad = 2.5 * 3.14159265358979323846 / 180.0;
   double window_exponent = 1.0;
+  double saturation_window_rad = 3.29 * 3.14159265358979323846 / 180.0;
 };
 
 struct SensorDef {
@@ -87,6 +92,7 @@ struct SensorDef {
   double separation_bits = 4.0;       // decoder timeout between beacons, in bits (IV-D)
   double bit_tolerance = 0.4;         // a duration within +-tol bits of n bits is n bits
   int min_code_hits = 1;              // complete code patterns needed to accept a window
+  double min_window_bits = 3.0;       // a window (Phi_w) shorter than this is refused (narrow)
   double lens_area_m2 = 113.1e-6;     // 12 mm lens: pi * 6^2 mm^2 (V-B)
   double threshold_w = 18.6e-9;       // receiver power threshold P_th (eq. 4)
   double fov_sigma_rad = 1.43 * 3.14159265358979323846 / 180.0;  // width of P_IR(phi)

@@ -16,10 +16,10 @@ namespace beams {
 
 namespace {
 
-// value * (reference / window)^exponent.
-double ScaleWithWindow(double value, double reference_rad, double exponent, double window_rad) {
+// value * (reference / max(window, saturation))^exponent: bounded as the window vanishes.
+double ScaleWithWindow(double value, double reference_rad, double exponent, double saturation_rad, double window_rad) {
   if (value == 0.0) return 0.0;
-  return value * std::pow(reference_rad / std::max(window_rad, 1e-9), exponent);
+  return value * std::pow(reference_rad / std::max({window_rad, saturation_rad, 1e-9}), exponent);
 }
 
 // the visible bursts of a code seen through a window of `window_bits` (code bit i covers
@@ -181,25 +181,25 @@ WindowMoments ExactPhaseAveragedMoments(const Code& code, double bit_s, double o
 double RiseSigma_rad(const SensorDef& sensor, double window_rad) {
   if (!sensor.receiver.natural_noise) return 0.0;
   const NoiseDef& n = sensor.noise;
-  return ScaleWithWindow(n.rise_sigma_rad, n.reference_window_rad, n.window_exponent, window_rad);
+  return ScaleWithWindow(n.rise_sigma_rad, n.reference_window_rad, n.window_exponent, n.saturation_window_rad, window_rad);
 }
 
 double FallSigma_rad(const SensorDef& sensor, double window_rad) {
   if (!sensor.receiver.natural_noise) return 0.0;
   const NoiseDef& n = sensor.noise;
-  return ScaleWithWindow(n.fall_sigma_rad, n.reference_window_rad, n.window_exponent, window_rad);
+  return ScaleWithWindow(n.fall_sigma_rad, n.reference_window_rad, n.window_exponent, n.saturation_window_rad, window_rad);
 }
 
 double RiseDelay_s(const SensorDef& sensor, double window_rad) {
   if (!sensor.receiver.agc) return 0.0;
   const AgcDef& a = sensor.agc;
-  return ScaleWithWindow(a.rise_delay_s, a.reference_window_rad, a.window_exponent, window_rad);
+  return ScaleWithWindow(a.rise_delay_s, a.reference_window_rad, a.window_exponent, a.saturation_window_rad, window_rad);
 }
 
 double FallDelay_s(const SensorDef& sensor, double window_rad) {
   if (!sensor.receiver.agc) return 0.0;
   const AgcDef& a = sensor.agc;
-  return ScaleWithWindow(a.fall_delay_s, a.reference_window_rad, a.window_exponent, window_rad);
+  return ScaleWithWindow(a.fall_delay_s, a.reference_window_rad, a.window_exponent, a.saturation_window_rad, window_rad);
 }
 
 double NaturalVarianceB_rad2(const SensorDef& sensor, double window_rad) {

@@ -4,6 +4,7 @@
 // unbiased (eq. 16). Beacons within 1 deg of each other are rejected, never mis-identified.
 #include "engine/onboard_defs.h"
 #include "engine/simulate.h"
+#include "engine/optics.h"
 
 #include <gtest/gtest.h>
 
@@ -136,6 +137,37 @@ TEST(Simulate, EdgesOfTheRunDecodeToTheSameDetections) {
       ++k;
     }
   }
+}
+
+// one 100 mW beacon, the robot stepped away from it to the range limit (6.96 m with the
+// defaults, docs/model.md "A physical range limit"): every bearing the decoder accepts is
+// within 1 deg of the truth, beacons are still seen a few cm before the limit, and beyond
+// it every turn is a miss.
+TEST(SimulateRange, NearTheRangeLimitBearingsAreRightOrMissed) {
+  SceneDef s = DefaultScene();
+  s.beacons.resize(1);
+  s.beacons[0].pos_m = {0.0, 0.0};
+  s.beacons[0].power_w = 0.1;
+  const double range_m = MaxRange_m(s.sensor, s.beacons[0].power_w);
+  constexpr int kTurns = 300;
+  constexpr double kMaxErrorDeg = 1.0;
+  int accepted_at_6m = 0, accepted_near_limit = 0;
+  for (int cm = 600; cm <= 698; ++cm) {
+    const double d = 0.01 * cm;
+    for (const TurnRecord& rec : RunTurns(s, Pose2{{d, 0.0}, DegToRad(170.0)}, kTurns)) {
+      const Observation& o = rec.observations[0];
+      ASSERT_NE(o.status, ObservationStatus::kWrong) << d << " m, turn " << rec.turn;
+      if (d > range_m) {
+        EXPECT_EQ(o.status, ObservationStatus::kMissed) << d << " m, turn " << rec.turn;
+      }
+      if (o.status != ObservationStatus::kOk) continue;
+      ASSERT_LT(RadToDeg(std::abs(o.error_rad)), kMaxErrorDeg) << d << " m, turn " << rec.turn;
+      if (cm == 600) ++accepted_at_6m;
+      if (d > range_m - 0.1) ++accepted_near_limit;
+    }
+  }
+  EXPECT_GE(accepted_at_6m, kTurns * 99 / 100);
+  EXPECT_GT(accepted_near_limit, 0);
 }
 
 TEST(SimulateMotion, OccludedBeaconIsReportedMissedAndOccluded) {

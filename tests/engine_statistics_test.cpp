@@ -258,15 +258,35 @@ TEST(Statistics, BoundHoldsOnlyWithoutTheAndHypothesis) {
 TEST(Statistics, NaturalNoiseScalesWithTheWindow) {
   SensorDef s;
   const double ref = s.noise.reference_window_rad;
-  EXPECT_NEAR(RiseSigma_rad(s, ref), s.noise.rise_sigma_rad, kTolerance);
-  EXPECT_NEAR(FallSigma_rad(s, 2.0 * ref), s.noise.fall_sigma_rad * std::pow(0.5, s.noise.window_exponent), kTolerance);
-  EXPECT_NEAR(NaturalVarianceB_rad2(s, ref),
-              (s.noise.rise_sigma_rad * s.noise.rise_sigma_rad + s.noise.fall_sigma_rad * s.noise.fall_sigma_rad) / 4.0,
-              kTolerance);
+  const double e = s.noise.window_exponent;
+  EXPECT_NEAR(FallSigma_rad(s, 2.0 * ref), s.noise.fall_sigma_rad * std::pow(0.5, e), kTolerance);
+  EXPECT_NEAR(RiseSigma_rad(s, 3.0 * ref), s.noise.rise_sigma_rad * std::pow(1.0 / 3.0, e), kTolerance);
+  const double w = 4.0 * ref;
+  EXPECT_NEAR(NaturalVarianceB_rad2(s, w),
+              (std::pow(RiseSigma_rad(s, w), 2) + std::pow(FallSigma_rad(s, w), 2)) / 4.0, kTolerance);
   s.receiver.natural_noise = false;
   s.receiver.agc = false;
   EXPECT_EQ(RiseSigma_rad(s, ref), 0.0);
   EXPECT_EQ(RiseDelay_s(s, ref), 0.0);
+}
+
+// below the saturation window the AGC is at full gain: sigma and delay stay at their value
+// there however small the window (docs/model.md "A physical range limit").
+TEST(Statistics, NoiseAndDelayAreBoundedAsTheWindowVanishes) {
+  SensorDef s;
+  const double sat = s.noise.saturation_window_rad;
+  const double at_sat = s.noise.rise_sigma_rad * std::pow(s.noise.reference_window_rad / sat, s.noise.window_exponent);
+  const double delay_at_sat =
+      s.agc.rise_delay_s * std::pow(s.agc.reference_window_rad / s.agc.saturation_window_rad, s.agc.window_exponent);
+  for (double w : {sat, 0.5 * sat, 1e-3 * sat, 0.0}) {
+    EXPECT_NEAR(RiseSigma_rad(s, w), at_sat, kTolerance) << w;
+    EXPECT_NEAR(RiseDelay_s(s, w), delay_at_sat, 1e-15) << w;
+    EXPECT_NEAR(FallDelay_s(s, w), delay_at_sat, 1e-15) << w;
+  }
+  // the bias of Phi_b the delays make, omega (d_r + d_f) / 2, stays under 1 deg at any window.
+  EXPECT_LT(RadToDeg(s.omega_rad_per_s() * delay_at_sat), 1.0);
+  s.noise.saturation_window_rad = s.agc.saturation_window_rad = 0.0;
+  EXPECT_GT(RiseDelay_s(s, 1e-3 * sat), 100.0 * delay_at_sat);
 }
 
 TEST(Statistics, RunningStatsIsWelford) {

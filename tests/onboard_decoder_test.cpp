@@ -149,6 +149,25 @@ TEST(Decoder, TooShortWindowIsUnknown) {
   EXPECT_EQ(det[0].status, DetectionStatus::kUnknown);
 }
 
+TEST(Decoder, NarrowWindowIsRefused) {
+  // C1 = 1 0 111111111 0: its gap, lone burst and gap, with 5 ticks of the bursts on either
+  // side: 3.5 bits, one complete pattern.
+  const std::vector<Edge> edges = CodeEdges(FamilyCode(1, 5), 0, 11 * kBit - 5, 14 * kBit + 5);
+  DecoderDef def = TestDef();
+  std::vector<Detection> det = DecodeAll(def, edges);
+  ASSERT_EQ(det.size(), 1u);
+  EXPECT_EQ(det[0].status, DetectionStatus::kAccepted) << det[0].reason;
+  EXPECT_EQ(det[0].id, 0);
+  def.min_window_bits = 3.6;
+  det = DecodeAll(def, edges);
+  ASSERT_EQ(det.size(), 1u);
+  EXPECT_EQ(det[0].status, DetectionStatus::kNarrow);
+  EXPECT_EQ(det[0].id, -1);
+  EXPECT_NE(det[0].reason.find("3.5 bits"), std::string::npos) << det[0].reason;
+  def.min_window_bits = 0.0;
+  EXPECT_EQ(DecodeAll(def, edges)[0].status, DetectionStatus::kAccepted);
+}
+
 TEST(Decoder, MinCodeHitsIsEnforced) {
   DecoderDef def = TestDef();
   def.min_code_hits = 100;
@@ -221,6 +240,10 @@ TEST(Decoder, ValidateRejectsBadDefinitions) {
   def = TestDef();
   def.codes.push_back(FamilyCode(2, 5));
   EXPECT_FALSE(def.Validate(&why));
+  def = TestDef();
+  def.min_window_bits = -1.0;
+  EXPECT_FALSE(def.Validate(&why));
+  EXPECT_NE(why.find("min_window_bits"), std::string::npos) << why;
 }
 
 }  // namespace

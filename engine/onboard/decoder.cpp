@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "units.h"
 
@@ -46,6 +47,7 @@ bool DecoderDef::Validate(std::string* why) const {
   if (!(timeout_ticks > bit_ticks) || !std::isfinite(timeout_ticks)) return fail("timeout_ticks must exceed bit_ticks");
   if (!(bit_tolerance > 0.0 && bit_tolerance < 0.5)) return fail("bit_tolerance must be in (0, 0.5)");
   if (min_code_hits < 1) return fail("min_code_hits must be >= 1");
+  if (!(min_window_bits >= 0.0) || !std::isfinite(min_window_bits)) return fail("min_window_bits must be >= 0");
   if (steps_per_turn < 1) return fail("steps_per_turn must be >= 1");
   if (codes.empty()) return fail("the code table is empty");
   return CheckFamilyDistinct(codes, why);
@@ -58,6 +60,7 @@ const char* ToString(DetectionStatus status) {
     case DetectionStatus::kBadDuration: return "bad_duration";
     case DetectionStatus::kUnknown: return "unknown";
     case DetectionStatus::kInconsistent: return "inconsistent";
+    case DetectionStatus::kNarrow: return "narrow";
   }
   return "unknown";
 }
@@ -182,7 +185,14 @@ Detection Decoder::Analyse() {
       ++seen;
       best = static_cast<int>(c);
     }
-  if (seen >= 2) {
+  const double window_bits = static_cast<double>(d.tick_f - d.tick_r) / def_.bit_ticks;
+  if (window_bits < def_.min_window_bits) {
+    d.status = DetectionStatus::kNarrow;
+    char text[96];
+    std::snprintf(text, sizeof text, "window of %.3g bits, under the %.3g bits trusted", window_bits,
+                  def_.min_window_bits);
+    d.reason = text;
+  } else if (seen >= 2) {
     d.status = DetectionStatus::kCompound;
     d.reason = "patterns of " + std::to_string(seen) + " codes in one window";
   } else if (d.bad_durations > 0) {

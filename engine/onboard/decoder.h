@@ -27,6 +27,9 @@ struct DecoderDef {
   double timeout_ticks = 77.0;      // a gap longer than this ends a window
   double bit_tolerance = 0.4;       // in bits
   int min_code_hits = 1;            // complete patterns needed to accept
+  double min_window_bits = 3.0;     // a window (Phi_w) narrower than this many bits is refused:
+                                    // the shortest complete pattern of C1 (gap, burst, gap);
+                                    // near the range limit the edges are noise. 0: off
   int steps_per_turn = 62400;       // ticks per turn
   double zero_reference_rad = 0.0;  // turret angle at tick 0 (robot frame)
   std::vector<Code> codes;          // the code table; a detection's id indexes it
@@ -41,6 +44,7 @@ enum class DetectionStatus {
   kUnknown,       // too short to hold a complete pattern, or fewer than min_code_hits
   kInconsistent,  // one code's patterns, but the window fits that code at no single phase
                   // (e.g. a second beacon hidden in a long merged burst)
+  kNarrow,        // Phi_w below DecoderDef::min_window_bits: too weak a signal to trust
 };
 const char* ToString(DetectionStatus status);
 
