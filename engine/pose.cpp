@@ -1,5 +1,6 @@
 #include "engine/pose.h"
 
+#include <Eigen/LU>
 #include <cmath>
 
 #include "engine/optics.h"
@@ -62,6 +63,40 @@ PoseOptions PoseOptionsFrom(const SceneDef& scene) {
   return o;
 }
 
+double RemainingBias_rad(const SceneDef& scene, int beacon, double distance_m) {
+  if (scene.positioning.bias_correction == BiasCorrection::kModel) return 0.0;
+  return BearingBias_rad(scene, beacon, distance_m);
+}
+
+Eigen::Vector3d SystematicShift(const Pose2& pose, const std::vector<BearingObservation>& observations,
+                                const std::vector<double>& bias_rad, const std::vector<bool>& use) {
+  Eigen::Matrix3d info = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  bool any = false;
+  for (size_t i = 0; i < observations.size(); ++i) {
+    if (!use.empty() && !use[i]) continue;
+    const BearingObservation& o = observations[i];
+    const Eigen::Vector2d d = o.beacon_m - pose.pos_m;
+    const double r2 = d.squaredNorm();
+    if (!(r2 > 0.0) || !(o.variance_rad2 > 0.0)) continue;
+    const Eigen::Vector3d j(d.y() / r2, -d.x() / r2, -1.0);
+    info += j * j.transpose() / o.variance_rad2;
+    rhs += j * bias_rad[i] / o.variance_rad2;
+    any = any || bias_rad[i] != 0.0;
+  }
+  if (!any) return Eigen::Vector3d::Zero();
+  const Eigen::FullPivLU<Eigen::Matrix3d> lu(info);
+  if (!lu.isInvertible()) return Eigen::Vector3d::Zero();
+  return lu.solve(rhs);
+}
+
+void AddSystematic(const Eigen::Vector3d& shift, PoseEstimate* e) {
+  if (shift.isZero(0.0)) return;
+  e->covariance += shift * shift.transpose();
+  e->ellipse = EllipseFromCovariance(e->covariance.topLeftCorner<2, 2>(), e->pose.pos_m, e->ellipse.k_sigma);
+  e->heading_sigma_rad = std::sqrt(e->covariance(2, 2));
+}
+
 PoseEstimate LocateTurn(const SceneDef& scene, const TurnRecord& turn, const PoseOptions& options) {
   const double nominal = 0.5 * std::hypot(scene.table.width_m, scene.table.height_m);
   std::vector<BearingObservation> obs = TurnObservations(scene, turn, nominal);
@@ -70,11 +105,19 @@ PoseEstimate LocateTurn(const SceneDef& scene, const TurnRecord& turn, const Pos
     if (!std::isfinite(o.variance_rad2)) o.variance_rad2 = ObservationVariance_rad2(scene, o.beacon, 0.0);
   PoseEstimate first = EstimatePose(obs, options);
   if (!first.ok()) return first;
-  for (BearingObservation& o : obs) {
-    const double v = ObservationVariance_rad2(scene, o.beacon, (o.beacon_m - first.pose.pos_m).norm());
+  const bool correct = scene.positioning.bias_correction == BiasCorrection::kModel;
+  std::vector<double> left(obs.size(), 0.0);
+  for (size_t i = 0; i < obs.size(); ++i) {
+    BearingObservation& o = obs[i];
+    const double distance_m = (o.beacon_m - first.pose.pos_m).norm();
+    const double v = ObservationVariance_rad2(scene, o.beacon, distance_m);
     if (std::isfinite(v)) o.variance_rad2 = v;
+    if (correct) o.bearing_rad = WrapTwoPi(o.bearing_rad - BearingBias_rad(scene, o.beacon, distance_m));
+    left[i] = RemainingBias_rad(scene, o.beacon, distance_m);
   }
-  return EstimatePose(obs, options);
+  PoseEstimate e = EstimatePose(obs, options);
+  if (e.ok()) AddSystematic(SystematicShift(e.pose, obs, left, e.inlier), &e);
+  return e;
 }
 
 }  // namespace beams

@@ -26,8 +26,23 @@ double ObservationVariance_rad2(const SceneDef& scene, int beacon, double distan
 // estimator's job), the variance is the model's at `distance_m` from every beacon.
 std::vector<BearingObservation> TurnObservations(const SceneDef& scene, const TurnRecord& turn, double distance_m);
 
+// the bias a bearing keeps after the scene's correction (positioning.bias_correction): 0 when
+// the model's bias is subtracted, the model's bias when it is not.
+double RemainingBias_rad(const SceneDef& scene, int beacon, double distance_m);
+
+// the pose change that biases on the bearings make, to first order: (J^T W J)^-1 J^T W b,
+// over the observations with `use` (all when empty); (x m, y m, heading rad).
+Eigen::Vector3d SystematicShift(const Pose2& pose, const std::vector<BearingObservation>& observations,
+                                const std::vector<double>& bias_rad, const std::vector<bool>& use = {});
+
+// adds the systematic term s s^T of a shift to the estimate's covariance, ellipse and heading
+// sigma (a remaining bias is a fixed error, not noise: docs/positioning.md "Coverage").
+void AddSystematic(const Eigen::Vector3d& shift, PoseEstimate* estimate);
+
 // the pose of one turn as a robot would compute it: a first fit with the variances at the
-// table's half diagonal, then a second with the variances at the distances from that fit.
+// table's half diagonal, then a second with the variances at the distances from that fit and
+// the bearings corrected by the model's bias there (positioning.bias_correction); the bias
+// left enters the covariance as a systematic term.
 PoseEstimate LocateTurn(const SceneDef& scene, const TurnRecord& turn, const PoseOptions& options = {});
 
 // the pose options a scene asks for (its "positioning" section).

@@ -246,6 +246,7 @@ void ParseRender(JsonReader r, RenderDef* d) {
 void ParsePositioning(JsonReader r, PositioningDef* d) {
   d->bearing_sigma_rad = DegToRad(r.Number("bearing_sigma_deg", RadToDeg(d->bearing_sigma_rad), 0.0, 10.0));
   d->bearing_variance = r.Enum("bearing_variance", kBearingVarianceModelNames, d->bearing_variance);
+  d->bias_correction = r.Enum("bias_correction", kBiasCorrectionNames, d->bias_correction);
   d->grid_m = 1e-3 * r.Number("grid_mm", 1e3 * d->grid_m, 0.1, 1000.0);
   d->threshold_m = 1e-3 * r.Number("threshold_mm", 1e3 * d->threshold_m, 1e-6, 1e6);
   d->singular_sigma_m = 1e-3 * r.Number("singular_mm", 1e3 * d->singular_sigma_m, 1e-3, 1e9);
@@ -577,6 +578,7 @@ std::string SceneToJson(const SceneDef& s) {
   const PositioningDef& pd = s.positioning;
   j["positioning"] = {{"bearing_sigma_deg", Clean(RadToDeg(pd.bearing_sigma_rad))},
                       {"bearing_variance", ToString(pd.bearing_variance)},
+                      {"bias_correction", ToString(pd.bias_correction)},
                       {"grid_mm", Clean(1e3 * pd.grid_m)},
                       {"threshold_mm", Clean(1e3 * pd.threshold_m)},
                       {"singular_mm", Clean(1e3 * pd.singular_sigma_m)},

@@ -118,19 +118,31 @@ struct RobotDef {
 // the model of the code part of a bearing's variance (positioning.bearing_variance,
 // engine/statistics.h BearingVariance_rad2); the natural noise is added to either.
 enum class BearingVarianceModel {
+  kAuto,   // kExact unless the receiver is ideal (ReceiverDef::ideal), then kBound
   kBound,  // p0 phi0^2 / 6 (eq. 22): every burst seen, any window
   kExact,  // the phase average at the beacon's window under the scene's receiver (AND
            // hypothesis), over the spread of the window by the natural noise
 };
 inline constexpr NamedValue<BearingVarianceModel> kBearingVarianceModelNames[] = {
-    {BearingVarianceModel::kBound, "bound"}, {BearingVarianceModel::kExact, "exact"}};
+    {BearingVarianceModel::kAuto, "auto"}, {BearingVarianceModel::kBound, "bound"}, {BearingVarianceModel::kExact, "exact"}};
 inline const char* ToString(BearingVarianceModel model) { return NameOf(model, kBearingVarianceModelNames); }
+
+// what is done with the bias of each bearing before the fit (positioning.bias_correction,
+// engine/pose.h). Whatever bias is left enters the covariance as a systematic term.
+enum class BiasCorrection {
+  kModel,  // subtract the receiver model's bias at the distance from a first fit
+  kNone,   // keep it: the whole bias is systematic
+};
+inline constexpr NamedValue<BiasCorrection> kBiasCorrectionNames[] = {{BiasCorrection::kModel, "model"},
+                                                                      {BiasCorrection::kNone, "none"}};
+inline const char* ToString(BiasCorrection c) { return NameOf(c, kBiasCorrectionNames); }
 
 // how positions are predicted and estimated (the "positioning" section, engine/pose.h and
 // engine/precision_map.h).
 struct PositioningDef {
   double bearing_sigma_rad = 0.0;  // > 0: one sigma for every bearing instead of the model
-  BearingVarianceModel bearing_variance = BearingVarianceModel::kBound;
+  BearingVarianceModel bearing_variance = BearingVarianceModel::kAuto;
+  BiasCorrection bias_correction = BiasCorrection::kModel;
   double grid_m = 0.01;            // precision map cell
   double threshold_m = 0.005;      // precision map summary: share under this 1-sigma axis
   double singular_sigma_m = 1.0;   // a 1-sigma semi-major axis above this is flagged singular

@@ -265,13 +265,24 @@ double BearingVariance_rad2(const SceneDef& scene, int beacon, double distance_m
   if (half <= 0.0) return std::numeric_limits<double>::infinity();
   const double window = 2.0 * half;
   double code_var = 0.0;
-  if (scene.positioning.bearing_variance == BearingVarianceModel::kExact) {
+  const BearingVarianceModel model = scene.positioning.bearing_variance;
+  if (model == BearingVarianceModel::kExact ||
+      (model == BearingVarianceModel::kAuto && !scene.sensor.receiver.ideal())) {
     code_var = CodeVarianceB_rad2(scene.sensor, b.code, window);
   } else {
     const CodeTheory t = ComputeCodeTheory(b.code, scene.sensor.bit_s, scene.sensor.omega_rad_per_s());
     code_var = t.valid ? t.var_b_max_rad2 : 0.0;
   }
   return code_var + NaturalVarianceB_rad2(scene.sensor, window);
+}
+
+double BiasB_rad(const SensorDef& sensor, double window_rad) {
+  return sensor.omega_rad_per_s() * 0.5 * (RiseDelay_s(sensor, window_rad) + FallDelay_s(sensor, window_rad));
+}
+
+double BearingBias_rad(const SceneDef& scene, int beacon, double distance_m) {
+  const double half = HalfWindow_rad(scene.sensor, scene.beacons[static_cast<size_t>(beacon)].power_w, distance_m);
+  return half > 0.0 ? BiasB_rad(scene.sensor, 2.0 * half) : 0.0;
 }
 
 }  // namespace beams

@@ -122,8 +122,15 @@ const CodeVarianceTable& SharedCodeVarianceTable(const Code& code, const SensorD
 double CodeVarianceB_rad2(const SensorDef& sensor, const Code& code, double window_rad);
 
 // the variance of one bearing for positioning: the code part (scene.positioning.bearing_variance:
-// the bound p0 phi0^2 / 6 of eq. 22, or CodeVarianceB_rad2) plus the natural noise at the
-// window the beacon makes at `distance_m`. Infinite when out of range.
+// the bound p0 phi0^2 / 6 of eq. 22, or CodeVarianceB_rad2; "auto" is the exact one unless
+// the receiver is ideal) plus the natural noise at the window the beacon makes at
+// `distance_m`. Infinite when out of range.
 double BearingVariance_rad2(const SceneDef& scene, int beacon, double distance_m);
+
+// the model's bias of Phi_b at a true window: both edges late by the AGC, omega (d_r + d_f)/2
+// (section VII-F); the code and the noise add none (eq. 16, symmetric noise).
+double BiasB_rad(const SensorDef& sensor, double window_rad);
+// the bias of one bearing at the window its beacon makes at `distance_m`; 0 out of range.
+double BearingBias_rad(const SceneDef& scene, int beacon, double distance_m);
 
 }  // namespace beams

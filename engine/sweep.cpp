@@ -339,7 +339,13 @@ void Sweep::TurnOf(const Trajectory& own, std::vector<Edge>* edges, std::vector<
   pending_.assign(runs_.begin() + static_cast<std::ptrdiff_t>(cut), runs_.end());
   runs_.resize(cut);
   Finalise(&runs_, &rng, edges);
-  horizon_tick_ = ToTick(horizon);
+  // a burst that straddles the horizon is still to come: the decoder must not close its
+  // window at the horizon (that cut windows in two), so the horizon stops at its start,
+  // less the edge jitter it may get.
+  double final_s = horizon;
+  if (!pending_.empty())
+    final_s = std::min(final_s, pending_.front().start_s - 8.0 * s.noise.edge_rise_jitter_s - s.tick_s());
+  horizon_tick_ = std::max(horizon_tick_, ToTick(final_s));
   ++turn_;
 }
 

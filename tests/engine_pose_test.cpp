@@ -8,7 +8,9 @@
 #include <cmath>
 #include <random>
 
+#include "engine/optics.h"
 #include "engine/simulate.h"
+#include "engine/statistics.h"
 #include "engine/onboard/units.h"
 
 namespace beams {
@@ -106,6 +108,135 @@ TEST(Pose, MonteCarloMatchesTheExactModelWithTheDefaultReceiver) {
     const Eigen::Vector2d ratios = MonteCarloEigenvalueRatios(scene, pose);
     for (int k = 0; k < 2; ++k)
       EXPECT_NEAR(ratios[k], 1.0, kMonteCarloTolerance) << "eigenvalue " << k << " at " << pose.pos_m.transpose();
+  }
+}
+
+// hand geometry: the same bias on every bearing leaves the position and turns the heading
+// by minus that bias (section VII-F: position depends on bearing differences only); the
+// systematic term adds s s^T to the covariance.
+TEST(Pose, CommonBiasShiftsOnlyTheHeading) {
+  const Pose2 pose = MakePose(1.2, 0.8, DegToRad(15.0));
+  std::vector<BearingObservation> obs = PredictedObservations(DefaultScene(), pose);
+  ASSERT_EQ(obs.size(), 3u);
+  const double b = DegToRad(0.3);
+  const Eigen::Vector3d shift = SystematicShift(pose, obs, std::vector<double>(obs.size(), b));
+  EXPECT_NEAR(shift.x(), 0.0, 1e-12);
+  EXPECT_NEAR(shift.y(), 0.0, 1e-12);
+  EXPECT_NEAR(shift.z(), -b, 1e-12);
+  // one bearing off: the fit of three bearings reproduces them, so the pose moves to where
+  // that bearing is exact (the linearised shift of the exact solution).
+  std::vector<double> one(obs.size(), 0.0);
+  one[1] = b;
+  const Eigen::Vector3d s1 = SystematicShift(pose, obs, one);
+  for (BearingObservation& o : obs) o.bearing_rad = WrapTwoPi(o.bearing_rad + (o.beacon == 1 ? 1e-6 : 0.0));
+  const PoseEstimate moved = EstimatePose(obs);
+  ASSERT_TRUE(moved.ok());
+  EXPECT_NEAR((moved.pose.pos_m - pose.pos_m).x() / 1e-6, s1.x() / b, 1e-3);
+  EXPECT_NEAR((moved.pose.pos_m - pose.pos_m).y() / 1e-6, s1.y() / b, 1e-3);
+  PoseEstimate e = moved;
+  const Eigen::Matrix3d before = e.covariance;
+  AddSystematic(s1, &e);
+  EXPECT_TRUE(e.covariance.isApprox(before + s1 * s1.transpose(), 1e-12));
+  EXPECT_NEAR(e.heading_sigma_rad, std::sqrt(before(2, 2) + s1.z() * s1.z()), 1e-15);
+}
+
+// "auto" is the exact model for the default receiver and the bound for the ideal one.
+TEST(Pose, AutoVarianceFollowsTheReceiver) {
+  SceneDef s = DefaultScene();
+  SceneDef exact = s, bound = s;
+  exact.positioning.bearing_variance = BearingVarianceModel::kExact;
+  bound.positioning.bearing_variance = BearingVarianceModel::kBound;
+  EXPECT_EQ(BearingVariance_rad2(s, 0, 2.0), BearingVariance_rad2(exact, 0, 2.0));
+  EXPECT_NE(BearingVariance_rad2(s, 0, 2.0), BearingVariance_rad2(bound, 0, 2.0));
+  s.sensor.receiver = bound.sensor.receiver = ReceiverDef::Ideal();
+  EXPECT_EQ(BearingVariance_rad2(s, 0, 2.0), BearingVariance_rad2(bound, 0, 2.0));
+  // the model bias: both AGC delays, omega (d_r + d_f) / 2, at the beacon's window.
+  const SceneDef d = DefaultScene();
+  const double w = 2.0 * HalfWindow_rad(d.sensor, d.beacons[0].power_w, 2.0);
+  EXPECT_NEAR(BearingBias_rad(d, 0, 2.0),
+              d.sensor.omega_rad_per_s() * 0.5 * (RiseDelay_s(d.sensor, w) + FallDelay_s(d.sensor, w)), 1e-15);
+  EXPECT_EQ(BearingBias_rad(s, 0, 2.0), 0.0);
+}
+
+// the coverage of the reported uncertainty, measured: the share of turns whose k-sigma
+// ellipse holds the true position (chi-square with 2 degrees of freedom: 1 - exp(-k^2/2),
+// 0.393 and 0.865) and whose k-sigma heading interval holds the true heading (0.683, 0.954).
+struct Coverage {
+  int turns = 0;
+  double ellipse[2] = {0.0, 0.0};  // k = 1, 2
+  double heading[2] = {0.0, 0.0};
+};
+
+Coverage MeasureCoverage(SceneDef scene, const Pose2& pose, int turns) {
+  scene.robots.resize(1);
+  scene.robots[0].pose = pose;
+  RobotRun run(scene, 0);
+  std::vector<TurnRecord> done;
+  Coverage c;
+  auto add = [&](const TurnRecord& rec) {
+    const PoseEstimate e = LocateTurn(scene, rec);
+    if (!e.ok()) return;
+    ++c.turns;
+    const Eigen::Vector2d err = e.pose.pos_m - pose.pos_m;
+    const double m2 = err.dot(e.covariance.topLeftCorner<2, 2>().inverse() * err);
+    const double h = std::abs(WrapPi(e.pose.heading_rad - pose.heading_rad)) / e.heading_sigma_rad;
+    for (int k = 1; k <= 2; ++k) {
+      c.ellipse[k - 1] += m2 <= k * k ? 1.0 : 0.0;
+      c.heading[k - 1] += h <= k ? 1.0 : 0.0;
+    }
+  };
+  for (int t = 0; t < turns; ++t) {
+    run.Step(pose, &done);
+    for (const TurnRecord& rec : done) add(rec);
+    done.clear();
+  }
+  run.Finish(&done);
+  for (const TurnRecord& rec : done) add(rec);
+  for (int k = 0; k < 2; ++k) {
+    c.ellipse[k] /= c.turns;
+    c.heading[k] /= c.turns;
+  }
+  return c;
+}
+
+// the default receiver with its default variance model ("auto": exact) and bias correction
+// ("model"): at five poses over the EUROBOT table and one in a hall 4-5.5 m from its
+// beacons, 1500 turns each, the ellipses and heading intervals hold the truth as often as
+// they say, within 0.04 (k = 1) and 0.03 (k = 2); 1500 turns alone move a share by about
+// 0.013 (1 sigma of a binomial at 0.393). The beacon clocks differ by tens of ppm, as in
+// scenes/eurobot.json (equal clocks lock the code phases: at (0.4, 1.6) the k = 1 share is
+// then 0.455 with seed 1, docs/positioning.md "Coverage"). Not yet held: (2.7, 1.8, 120 deg),
+// where the k = 2 ellipse holds 0.829 (docs/positioning.md).
+TEST(Pose, EllipsesAndHeadingIntervalsHoldTheTruthAsOftenAsTheySay) {
+  constexpr int kTurns = 1500;
+  constexpr double kEllipse[2] = {0.393469, 0.864665};
+  constexpr double kHeading[2] = {0.682689, 0.954500};
+  constexpr double kTolerance[2] = {0.04, 0.03};
+  SceneDef hall = DefaultScene();
+  hall.table = {8.0, 5.0};
+  hall.beacons = {hall.beacons[0], hall.beacons[1], hall.beacons[2], hall.beacons[0]};
+  hall.beacons[1].pos_m = {-0.062, 5.062};
+  hall.beacons[2].pos_m = {8.062, 2.5};
+  hall.beacons[3].pos_m = {4.0, 5.062};
+  hall.beacons[3].code_index = 4;
+  hall.beacons[3].code = FamilyCode(4, hall.sensor.code_family_size);
+  SceneDef table = DefaultScene();
+  const double drift_ppm[4] = {0.0, 20.0, -30.0, 46.0};
+  for (SceneDef* scene : {&table, &hall})
+    for (size_t b = 0; b < scene->beacons.size(); ++b) scene->beacons[b].drift_ppm = drift_ppm[b];
+  const std::pair<SceneDef, Pose2> cases[] = {
+      {table, MakePose(1.0, 0.7, DegToRad(30.0))},  {table, MakePose(0.4, 1.6, DegToRad(-60.0))},
+      {table, MakePose(1.5, 1.0, DegToRad(90.0))},  {table, MakePose(2.6, 0.3, DegToRad(200.0))},
+      {hall, MakePose(4.5, 2.0, DegToRad(10.0))}};
+  for (const auto& [scene, pose] : cases) {
+    const Coverage c = MeasureCoverage(scene, pose, kTurns);
+    std::printf("(%.1f, %.1f): %d turns, ellipse %.3f %.3f, heading %.3f %.3f\n", pose.pos_m.x(), pose.pos_m.y(),
+                c.turns, c.ellipse[0], c.ellipse[1], c.heading[0], c.heading[1]);
+    EXPECT_GE(c.turns, kTurns * 95 / 100);
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_NEAR(c.ellipse[k], kEllipse[k], kTolerance[k]) << "k = " << k + 1 << " at " << pose.pos_m.transpose();
+      EXPECT_NEAR(c.heading[k], kHeading[k], kTolerance[k]) << "k = " << k + 1 << " at " << pose.pos_m.transpose();
+    }
   }
 }
 

@@ -103,16 +103,19 @@ TEST(Scene, RenderSectionIsReadStrictlyAndRoundTrips) {
 TEST(Scene, BearingVarianceModelIsReadStrictlyAndRoundTrips) {
   const SceneLoadResult plain = ParseScene(kMinimal, "minimal.json");
   ASSERT_TRUE(plain.ok) << plain.message;
-  EXPECT_EQ(plain.scene.positioning.bearing_variance, BearingVarianceModel::kBound);
+  EXPECT_EQ(plain.scene.positioning.bearing_variance, BearingVarianceModel::kAuto);
+  EXPECT_EQ(plain.scene.positioning.bias_correction, BiasCorrection::kModel);
   const SceneLoadResult r = ParseScene(
-      R"({"beacons": [{"x_m": 0, "y_m": 0}], "positioning": {"bearing_variance": "exact"}})", "exact.json");
+      R"({"beacons": [{"x_m": 0, "y_m": 0}], "positioning": {"bearing_variance": "exact", "bias_correction": "none"}})",
+      "exact.json");
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.scene.positioning.bearing_variance, BearingVarianceModel::kExact);
   const SceneLoadResult back = ParseScene(SceneToJson(r.scene), "back.json");
   ASSERT_TRUE(back.ok) << back.message;
   EXPECT_EQ(back.scene.positioning.bearing_variance, BearingVarianceModel::kExact);
+  EXPECT_EQ(back.scene.positioning.bias_correction, BiasCorrection::kNone);
   const std::string m = Refusal(R"({"beacons": [{"x_m": 0, "y_m": 0}], "positioning": {"bearing_variance": "exakt"}})");
-  EXPECT_NE(m.find(R"(bad.json: positioning.bearing_variance: expected "bound" or "exact" (did you mean "exact"?), found "exakt")"),
+  EXPECT_NE(m.find(R"(bad.json: positioning.bearing_variance: expected "auto", "bound" or "exact" (did you mean "exact"?), found "exakt")"),
             std::string::npos) << m;
   EXPECT_NE(Refusal(R"({"beacons": [{"x_m": 0, "y_m": 0}], "positioning": {"bearing_variance": 1}})")
                 .find("positioning.bearing_variance"),

@@ -3,6 +3,8 @@
 // the truth, with the covariance and the error ellipse.
 #include <fmt/format.h>
 
+#include <Eigen/LU>
+
 #include <cmath>
 #include <cstdio>
 #include <deque>
@@ -25,6 +27,31 @@ struct LocateOptions {
   int64_t turns = 10;
   std::optional<uint64_t> seed;
   Format format = Format::kTable;
+  bool summary = false;
+};
+
+// per robot: how often the reported uncertainty holds the truth (docs/positioning.md
+// "Coverage"): the k-sigma ellipse (chi-square, 2 degrees of freedom) and heading interval.
+struct CoverageStats {
+  int64_t turns = 0;
+  int64_t fixes = 0;
+  int64_t ellipse[2] = {0, 0};  // k = 1, 2
+  int64_t heading[2] = {0, 0};
+  double error_mm_sum = 0.0;
+
+  void Add(const PoseEstimate& e, const Pose2& truth) {
+    ++turns;
+    if (!e.ok()) return;
+    ++fixes;
+    const Eigen::Vector2d err = e.pose.pos_m - truth.pos_m;
+    error_mm_sum += 1e3 * err.norm();
+    const double m2 = err.dot(e.covariance.topLeftCorner<2, 2>().inverse() * err);
+    const double h = std::abs(WrapPi(e.pose.heading_rad - truth.heading_rad)) / e.heading_sigma_rad;
+    for (int k = 1; k <= 2; ++k) {
+      ellipse[k - 1] += m2 <= k * k ? 1 : 0;
+      heading[k - 1] += h <= k ? 1 : 0;
+    }
+  }
 };
 
 class LocatePrinter {
@@ -85,6 +112,47 @@ class LocatePrinter {
     if (buf_.size() > (1 << 16)) Flush();
   }
 
+  void Summary(const std::vector<CoverageStats>& stats) {
+    // nominal shares: 1 - exp(-k^2/2) for the ellipse, erf(k / sqrt 2) for the heading.
+    const double nominal_ellipse[2] = {1.0 - std::exp(-0.5), 1.0 - std::exp(-2.0)};
+    const double nominal_heading[2] = {std::erf(1.0 / std::sqrt(2.0)), std::erf(2.0 / std::sqrt(2.0))};
+    if (format_ == Format::kTable)
+      Append(fmt::format("{:<8} {:>7} {:>7} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>9}\n", "robot",
+                         "turns", "fixes", "ell1_meas", "ell1_nom", "ell2_meas", "ell2_nom", "head1_meas", "head1_nom",
+                         "head2_meas", "head2_nom", "mean_mm"));
+    if (format_ == Format::kCsv)
+      Append("robot,turns,fixes,ellipse1_measured,ellipse1_nominal,ellipse2_measured,ellipse2_nominal,"
+             "heading1_measured,heading1_nominal,heading2_measured,heading2_nominal,mean_error_mm\n");
+    for (size_t r = 0; r < stats.size(); ++r) {
+      const CoverageStats& c = stats[r];
+      const bool has = c.fixes > 0;
+      auto share = [&](int64_t n) { return has ? static_cast<double>(n) / static_cast<double>(c.fixes) : 0.0; };
+      const std::string& robot = scene_.robots[r].name;
+      const double mean_mm = has ? c.error_mm_sum / static_cast<double>(c.fixes) : 0.0;
+      if (format_ == Format::kJson) {
+        Append(fmt::format("{{\"robot\":\"{}\",\"turns\":{},\"fixes\":{},\"coverage\":{{", robot, c.turns, c.fixes));
+        for (int k = 0; k < 2; ++k)
+          Append(fmt::format("{}\"ellipse_{}sigma\":{{\"measured\":{},\"nominal\":{}}},\"heading_{}sigma\":{{\"measured\":{},"
+                             "\"nominal\":{}}}",
+                             k ? "," : "", k + 1, Cell(has, share(c.ellipse[k])), Cell(true, nominal_ellipse[k]), k + 1,
+                             Cell(has, share(c.heading[k])), Cell(true, nominal_heading[k])));
+        Append(fmt::format("}},\"mean_error_mm\":{}}}\n", Cell(has, mean_mm)));
+      } else if (format_ == Format::kCsv) {
+        Append(fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", robot, c.turns, c.fixes, Cell(has, share(c.ellipse[0])),
+                           Cell(true, nominal_ellipse[0]), Cell(has, share(c.ellipse[1])), Cell(true, nominal_ellipse[1]),
+                           Cell(has, share(c.heading[0])), Cell(true, nominal_heading[0]), Cell(has, share(c.heading[1])),
+                           Cell(true, nominal_heading[1]), Cell(has, mean_mm)));
+      } else {
+        Append(fmt::format("{:<8} {:>7} {:>7} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>9}\n", robot,
+                           c.turns, c.fixes, Cell(has, share(c.ellipse[0]), 3), Cell(true, nominal_ellipse[0], 3),
+                           Cell(has, share(c.ellipse[1]), 3), Cell(true, nominal_ellipse[1], 3),
+                           Cell(has, share(c.heading[0]), 3), Cell(true, nominal_heading[0], 3),
+                           Cell(has, share(c.heading[1]), 3), Cell(true, nominal_heading[1], 3),
+                           Cell(has, mean_mm, kMmDecimals)));
+      }
+    }
+  }
+
   void Flush() {
     WriteStdout(buf_);
     buf_.clear();
@@ -115,7 +183,8 @@ int RunLocate(const LocateOptions& opt) {
   std::vector<std::deque<TurnRecord>> ready(scene.robots.size());
   std::vector<TurnRecord> done;
   LocatePrinter printer(scene, opt.format);
-  printer.Header();
+  std::vector<CoverageStats> coverage(scene.robots.size());
+  if (!opt.summary) printer.Header();
   // turns come out of each robot's run in order; a turn is printed once every robot has it.
   auto drain = [&] {
     while (true) {
@@ -124,7 +193,8 @@ int RunLocate(const LocateOptions& opt) {
       for (auto& q : ready) {
         const TurnRecord& rec = q.front();
         const PoseEstimate e = LocateTurn(scene, rec, pose_options);
-        printer.Record(rec, e, static_cast<int>(TurnObservations(scene, rec, 1.0).size()));
+        coverage[static_cast<size_t>(rec.robot)].Add(e, scene.robots[static_cast<size_t>(rec.robot)].pose);
+        if (!opt.summary) printer.Record(rec, e, static_cast<int>(TurnObservations(scene, rec, 1.0).size()));
         q.pop_front();
       }
     }
@@ -155,9 +225,11 @@ int RunLocate(const LocateOptions& opt) {
     collect(r);
   }
   drain();
+  if (opt.summary) printer.Summary(coverage);
   printer.Flush();
   if (turns < opt.turns)
-    return ReportInterrupted(std::to_string(turns) + " of " + std::to_string(opt.turns) + " turns done, each printed above");
+    return ReportInterrupted(std::to_string(turns) + " of " + std::to_string(opt.turns) + " turns done" +
+                             (opt.summary ? ", the summary above covers them" : ", each printed above"));
   return kExitOk;
 }
 
@@ -173,6 +245,9 @@ void RegisterLocate(CLI::App& app) {
                    ->default_val(10);
                cmd->add_option("--seed", opt->seed, "random seed (overrides the scene's seed)");
                AddFormatOption(cmd, &opt->format);
+               cmd->add_flag("--summary", opt->summary,
+                             "one line per robot: how often the 1- and 2-sigma ellipses and heading intervals held "
+                             "the truth, measured next to nominal");
                return [opt] { return RunLocate(*opt); };
              });
 }
