@@ -175,12 +175,13 @@ TEST(Placement, ProgressCountsStartsAndCanStopTheSearch) {
   EXPECT_EQ(last_total, o.starts + 1);
   EXPECT_EQ(last_done, last_total);
   // stopped during the second start: fewer maps, the best so far, never worse than the start.
+  // (no order holds between part.best and full.best: both are chosen on the search grid and
+  // reported on the finer final grid.)
   const PlacementResult part = OptimizePlacement(s, o, [](int64_t done, int64_t) { return done < 1; });
   ASSERT_EQ(part.status, PlacementStatus::kOk) << part.message;
   EXPECT_TRUE(part.stopped);
   EXPECT_LT(part.evaluations, full.evaluations);
   EXPECT_LE(part.best.objective_mm, part.start.objective_mm);
-  EXPECT_GE(part.best.objective_mm, full.best.objective_mm);
 }
 
 TEST(Placement, CollisionMarginKeepsPairsApart) {
