@@ -285,7 +285,7 @@ py::tuple PrecisionMapOf(const Scene& scene, std::optional<double> grid_mm) {
 
 py::object FromJson(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
 
-py::object Locate(const Scene& scene, int64_t turns, const std::optional<uint64_t>& seed) {
+py::object Locate(const Scene& scene, int64_t turns, const std::optional<uint64_t>& seed, bool summary) {
   if (turns < 1 || turns > 100000000) throw InputError("turns: expected 1 to 100000000, found " + std::to_string(turns));
   RequireRobots(scene);
   const SceneDef def = Seeded(scene, seed);
@@ -293,11 +293,16 @@ py::object Locate(const Scene& scene, int64_t turns, const std::optional<uint64_
   {
     py::gil_scoped_release release;
     const PoseOptions options = PoseOptionsFrom(def);
+    std::vector<cli::LocateCoverage> coverage(def.robots.size());
     RunScene(def, turns, [&](const TurnRecord& rec) {
+      const PoseEstimate e = LocateTurn(def, rec, options);
+      coverage[static_cast<size_t>(rec.robot)].Add(e, def.robots[static_cast<size_t>(rec.robot)].pose);
+      if (summary) return;
       if (json.size() > 1) json += ",";
-      json += cli::LocateJson(def, rec, LocateTurn(def, rec, options),
-                              static_cast<int>(TurnObservations(def, rec, 1.0).size()));
+      json += cli::LocateJson(def, rec, e, static_cast<int>(TurnObservations(def, rec, 1.0).size()));
     });
+    for (size_t r = 0; summary && r < coverage.size(); ++r)
+      json += (r ? "," : "") + cli::LocateSummaryJson(def, r, coverage[r]);
   }
   return FromJson(json + "]");
 }
@@ -447,7 +452,10 @@ PYBIND11_MODULE(beams, m) {
         "flagged; and its extent (x_min, x_max, y_min, y_max) in metres");
 
   m.def("locate", &Locate, py::arg("scene"), py::arg("turns") = 10, py::arg("seed") = py::none(),
-        "the pose estimate per turn and robot: the records of `beams locate --format json` as a list of dicts");
+        py::arg("summary") = false,
+        "the pose estimate per turn and robot: the records of `beams locate --format json` as a list of dicts; "
+        "summary=True: one dict per robot, how often the 1- and 2-sigma ellipses and heading intervals held the "
+        "truth, measured and nominal (`beams locate --summary --format json`)");
 
   m.def("track", &TrackScene, py::arg("scene"), py::arg("seed") = py::none(), py::arg("duration_s") = py::none(),
         "robots on their trajectories: the document of `beams track --format json` as a dict");

@@ -30,30 +30,6 @@ struct LocateOptions {
   bool summary = false;
 };
 
-// per robot: how often the reported uncertainty holds the truth (docs/positioning.md
-// "Coverage"): the k-sigma ellipse (chi-square, 2 degrees of freedom) and heading interval.
-struct CoverageStats {
-  int64_t turns = 0;
-  int64_t fixes = 0;
-  int64_t ellipse[2] = {0, 0};  // k = 1, 2
-  int64_t heading[2] = {0, 0};
-  double error_mm_sum = 0.0;
-
-  void Add(const PoseEstimate& e, const Pose2& truth) {
-    ++turns;
-    if (!e.ok()) return;
-    ++fixes;
-    const Eigen::Vector2d err = e.pose.pos_m - truth.pos_m;
-    error_mm_sum += 1e3 * err.norm();
-    const double m2 = err.dot(e.covariance.topLeftCorner<2, 2>().inverse() * err);
-    const double h = std::abs(WrapPi(e.pose.heading_rad - truth.heading_rad)) / e.heading_sigma_rad;
-    for (int k = 1; k <= 2; ++k) {
-      ellipse[k - 1] += m2 <= k * k ? 1 : 0;
-      heading[k - 1] += h <= k ? 1 : 0;
-    }
-  }
-};
-
 class LocatePrinter {
  public:
   LocatePrinter(const SceneDef& scene, Format format) : scene_(scene), format_(format) {}
@@ -99,10 +75,9 @@ class LocatePrinter {
     if (buf_.size() > (1 << 16)) Flush();
   }
 
-  void Summary(const std::vector<CoverageStats>& stats) {
-    // nominal shares: 1 - exp(-k^2/2) for the ellipse, erf(k / sqrt 2) for the heading.
-    const double nominal_ellipse[2] = {1.0 - std::exp(-0.5), 1.0 - std::exp(-2.0)};
-    const double nominal_heading[2] = {std::erf(1.0 / std::sqrt(2.0)), std::erf(2.0 / std::sqrt(2.0))};
+  void Summary(const std::vector<LocateCoverage>& stats) {
+    const double* nominal_ellipse = LocateCoverage::kNominalEllipse;
+    const double* nominal_heading = LocateCoverage::kNominalHeading;
     if (format_ == Format::kTable)
       Append(fmt::format("{:<8} {:>7} {:>7} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>9}\n", "robot",
                          "turns", "fixes", "ell1_meas", "ell1_nom", "ell2_meas", "ell2_nom", "head1_meas", "head1_nom",
@@ -111,19 +86,13 @@ class LocatePrinter {
       Append("robot,turns,fixes,ellipse1_measured,ellipse1_nominal,ellipse2_measured,ellipse2_nominal,"
              "heading1_measured,heading1_nominal,heading2_measured,heading2_nominal,mean_error_mm\n");
     for (size_t r = 0; r < stats.size(); ++r) {
-      const CoverageStats& c = stats[r];
+      const LocateCoverage& c = stats[r];
       const bool has = c.fixes > 0;
       auto share = [&](int64_t n) { return has ? static_cast<double>(n) / static_cast<double>(c.fixes) : 0.0; };
       const std::string& robot = scene_.robots[r].name;
       const double mean_mm = has ? c.error_mm_sum / static_cast<double>(c.fixes) : 0.0;
       if (format_ == Format::kJson) {
-        Append(fmt::format("{{\"robot\":\"{}\",\"turns\":{},\"fixes\":{},\"coverage\":{{", robot, c.turns, c.fixes));
-        for (int k = 0; k < 2; ++k)
-          Append(fmt::format("{}\"ellipse_{}sigma\":{{\"measured\":{},\"nominal\":{}}},\"heading_{}sigma\":{{\"measured\":{},"
-                             "\"nominal\":{}}}",
-                             k ? "," : "", k + 1, Cell(has, share(c.ellipse[k])), Cell(true, nominal_ellipse[k]), k + 1,
-                             Cell(has, share(c.heading[k])), Cell(true, nominal_heading[k])));
-        Append(fmt::format("}},\"mean_error_mm\":{}}}\n", Cell(has, mean_mm)));
+        Append(LocateSummaryJson(scene_, r, c) + "\n");
       } else if (format_ == Format::kCsv) {
         Append(fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", robot, c.turns, c.fixes, Cell(has, share(c.ellipse[0])),
                            Cell(true, nominal_ellipse[0]), Cell(has, share(c.ellipse[1])), Cell(true, nominal_ellipse[1]),
@@ -166,7 +135,7 @@ int RunLocate(const LocateOptions& opt) {
   if (scene.robots.empty()) throw InputError(opt.scene_path + ": robots: expected at least one robot, found none");
   const PoseOptions pose_options = PoseOptionsFrom(scene);
   LocatePrinter printer(scene, opt.format);
-  std::vector<CoverageStats> coverage(scene.robots.size());
+  std::vector<LocateCoverage> coverage(scene.robots.size());
   if (!opt.summary) printer.Header();
   CatchInterrupt catching;
   Progress progress("beams locate", opt.turns, "turns");
@@ -192,6 +161,20 @@ int RunLocate(const LocateOptions& opt) {
 }
 
 }  // namespace
+
+std::string LocateSummaryJson(const SceneDef& scene, size_t robot, const LocateCoverage& c) {
+  const bool has = c.fixes > 0;
+  auto share = [&](int64_t n) { return has ? FormatJson(static_cast<double>(n) / static_cast<double>(c.fixes)) : "null"; };
+  std::string out = fmt::format("{{\"robot\":\"{}\",\"turns\":{},\"fixes\":{},\"coverage\":{{", scene.robots[robot].name,
+                                c.turns, c.fixes);
+  for (int k = 0; k < 2; ++k)
+    out += fmt::format("{}\"ellipse_{}sigma\":{{\"measured\":{},\"nominal\":{}}},\"heading_{}sigma\":{{\"measured\":{},"
+                       "\"nominal\":{}}}",
+                       k ? "," : "", k + 1, share(c.ellipse[k]), FormatJson(LocateCoverage::kNominalEllipse[k]), k + 1,
+                       share(c.heading[k]), FormatJson(LocateCoverage::kNominalHeading[k]));
+  out += fmt::format("}},\"mean_error_mm\":{}}}", has ? FormatJson(c.error_mm_sum / static_cast<double>(c.fixes)) : "null");
+  return out;
+}
 
 std::string LocateJson(const SceneDef& scene, const TurnRecord& rec, const PoseEstimate& e, int bearings) {
   const RobotDef& robot = scene.robots[static_cast<size_t>(rec.robot)];

@@ -248,6 +248,21 @@ def test_locate_equals_the_cli_records():
     assert records[0]["status"] == "ok" and records[0]["used"] == 5
 
 
+def test_locate_summary_equals_the_cli_summary_and_counts_the_records():
+    s = beams.load_scene(scene_path("eurobot.json"))
+    summary = beams.locate(s, 200, 3, summary=True)
+    lines = cli_json_lines("locate", scene_path("eurobot.json"), "--turns", "200", "--seed", "3", "--summary",
+                           "--format", "json")
+    assert summary == lines
+    # the coverage recomputed from the per-turn records of the same run
+    records = beams.locate(s, 200, 3)
+    fixes = [r for r in records if r["status"] == "ok"]
+    assert summary[0]["turns"] == 200 and summary[0]["fixes"] == len(fixes)
+    mean_mm = sum(r["error_mm"] for r in fixes) / len(fixes)
+    assert abs(summary[0]["mean_error_mm"] - mean_mm) < 1e-9 * mean_mm
+    assert abs(summary[0]["coverage"]["ellipse_1sigma"]["nominal"] - (1 - math.exp(-0.5))) < 1e-15
+
+
 def test_track_equals_the_cli_document():
     s = beams.load_scene(scene_path("match.json"))
     doc = beams.track(s, seed=5, duration_s=1.5)
