@@ -100,6 +100,8 @@ const std::vector<Case>& Table() {
       // locate
       {"locate", How::kPlain, {"locate", kScene, "--turns", "2", "--format", "csv"}, 0, {}, "x_m"},
       {"locate", How::kStdoutFull, {"locate", kScene, "--turns", "5"}, 1, {"standard output: write failed"}},
+      {"locate", How::kPlain, {"locate", SourcePath("scenes/collision.json"), "--turns", "3", "--format", "csv"}, 1,
+       {"scenes/collision.json: no fix in 3 turns of any robot"}, "too_few_bearings"},
       {"locate", How::kPlain, {"locate", "@/in.bad.json"}, 2, kBadSceneMessage},
       {"locate", How::kPlain, {"locate", kScene, "--turns", "0"}, 2, {"--turns: Value 0 not in range 1 to 100000000"}},
       {"locate", How::kInterrupt, {"locate", kScene, "--turns", "100000000", "--format", "csv"}, 130,

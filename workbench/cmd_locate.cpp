@@ -157,6 +157,14 @@ int RunLocate(const LocateOptions& opt) {
   if (turns < opt.turns)
     return ReportInterrupted(std::to_string(turns) + " of " + std::to_string(opt.turns) + " turns done" +
                              (opt.summary ? ", the summary above covers them" : ", each printed above"));
+  // a run that never located a robot is a failure, as `triangulate` without a fix is.
+  int64_t fixes = 0;
+  for (const LocateCoverage& c : coverage) fixes += c.fixes;
+  if (fixes == 0) {
+    std::fprintf(stderr, "beams locate: %s: no fix in %lld turns of any robot (each turn's status is above)\n",
+                 opt.scene_path.c_str(), static_cast<long long>(turns));
+    return kExitFailure;
+  }
   return kExitOk;
 }
 
