@@ -45,6 +45,7 @@ if(BEAMS_FUZZ)
   # the fuzz build: engine + fuzzers, nothing that needs VTK.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+  find_package(Threads REQUIRED)
   find_package(nlohmann_json 3.10 REQUIRED)
   add_subdirectory(engine)
   add_subdirectory(tests/fuzz)
