@@ -121,7 +121,8 @@ add_executable(beams_tune_xvfb_tests workbench_tune_sdl_window_test.cpp)
 target_compile_definitions(beams_tune_xvfb_tests PRIVATE BEAMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" BEAMS_EXE="$<TARGET_FILE:beams>")
 target_link_libraries(beams_tune_xvfb_tests PRIVATE beams::scene X11::X11 GTest::gtest_main nlohmann_json::nlohmann_json beams_warnings)
 add_dependencies(beams_tune_xvfb_tests beams)
-gtest_discover_tests(beams_tune_xvfb_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS xvfb TIMEOUT 180)
+# one at a time: each picks the first free display number, which two at once would share.
+gtest_discover_tests(beams_tune_xvfb_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS xvfb TIMEOUT 180 RESOURCE_LOCK xvfb)
 
 # the installed package: examples/onboard built against it, the installed CLI and module.
 add_test(NAME install.OnboardExampleAndCli
