@@ -10,48 +10,22 @@
 #include <regex>
 
 #include "tests/cli_runner.h"
+#include "tests/tune_fixture.h"
 #include "tests/render_test_util.h"
 #include "workbench/render/image.h"
 
 namespace beams::testing {
 namespace {
 
-constexpr const char* kNoDisplay = "DISPLAY= WAYLAND_DISPLAY=";
-
-class TuneHeadless : public ::testing::Test {
+class TuneHeadless : public TuneFixture {
  protected:
-  void SetUp() override {
-    dir_ = ScratchDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
-    scene_ = dir_ + "/tune.json";
-    std::filesystem::copy_file(SourcePath("scenes/eurobot.json"), scene_);
-    out_ = dir_ + "/out";
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
-  CliResult Run(const std::string& script) {
-    const std::string path = dir_ + "/run.tune";
-    std::ofstream(path) << script;
-    return RunBeams({"tune", scene_, "--headless", "--script", path, "-o", out_}, kNoDisplay);
-  }
-  // the size of one pixel of the table view, from the tool's first line ("1 px = 6.29 mm").
-  static double PixelM(const CliResult& r) {
-    std::smatch m;
-    static const std::regex kPx(R"(1 px = ([0-9.]+) mm)");
-    return std::regex_search(r.out, m, kPx) ? std::stod(m[1]) * 1e-3 : NAN;
-  }
-  static nlohmann::json Json(const std::string& path) { return nlohmann::json::parse(ReadText(path)); }
-  // "key=value" pairs of the hud line.
+  // "key=value" pairs of the hud lines, a later line's value over an earlier one's.
   static std::map<std::string, std::string> Hud(const std::string& out) {
     std::map<std::string, std::string> kv;
-    for (const std::string& line : Lines(out)) {
-      if (line.rfind("hud: ", 0) != 0) continue;
-      static const std::regex kPair(R"(([A-Za-z0-9_.]+)=([^ ]+))");
-      for (std::sregex_iterator it(line.begin(), line.end(), kPair), end; it != end; ++it) kv[(*it)[1]] = (*it)[2];
-    }
+    for (const std::map<std::string, std::string>& line : Huds(out))
+      for (const auto& [key, value] : line) kv[key] = value;
     return kv;
   }
-
-  std::string dir_, scene_, out_;
 };
 
 TEST_F(TuneHeadless, DragMovesTheBeaconByTheExpectedAmount) {

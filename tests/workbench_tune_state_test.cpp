@@ -16,60 +16,21 @@
 #include <regex>
 
 #include "tests/cli_runner.h"
+#include "tests/tune_fixture.h"
 #include "workbench/render/image.h"
 #include "workbench/tune/analysis.h"
 
 namespace beams::testing {
 namespace {
 
-constexpr const char* kNoDisplay = "DISPLAY= WAYLAND_DISPLAY=";
-
-class TuneState : public ::testing::Test {
+class TuneState : public TuneFixture {
  protected:
-  void SetUp() override {
-    dir_ = ScratchDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
-    scene_ = dir_ + "/tune.json";
-    std::filesystem::copy_file(SourcePath("scenes/eurobot.json"), scene_);
-    out_ = dir_ + "/out";
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
-  std::string Script(const std::string& text) {
-    const std::string path = dir_ + "/run.tune";
-    std::ofstream(path) << text;
-    return path;
-  }
-  CliResult Run(const std::string& script, std::vector<std::string> extra = {}) {
-    std::vector<std::string> args = {"tune", scene_, "--headless", "--script", Script(script), "-o", out_};
-    args.insert(args.end(), extra.begin(), extra.end());
-    return RunBeams(args, kNoDisplay);
-  }
-  static double PixelM(const CliResult& r) {
-    std::smatch m;
-    static const std::regex kPx(R"(1 px = ([0-9.]+) mm)");
-    return std::regex_search(r.out, m, kPx) ? std::stod(m[1]) * 1e-3 : NAN;
-  }
-  static nlohmann::json Json(const std::string& path) { return nlohmann::json::parse(ReadText(path)); }
-  // the key=value pairs of each hud line, in order.
-  static std::vector<std::map<std::string, std::string>> Huds(const std::string& out) {
-    std::vector<std::map<std::string, std::string>> all;
-    for (const std::string& line : Lines(out)) {
-      if (line.rfind("hud: ", 0) != 0) continue;
-      std::map<std::string, std::string> kv;
-      static const std::regex kPair(R"(([A-Za-z0-9_.]+)=([^ ]+))");
-      for (std::sregex_iterator it(line.begin(), line.end(), kPair), end; it != end; ++it) kv[(*it)[1]] = (*it)[2];
-      all.push_back(kv);
-    }
-    return all;
-  }
   // B2 saved where the drag took it: (1.50, 2.08) within a pixel.
   void ExpectB2Dragged(const std::string& saved, double px) {
     const nlohmann::json j = Json(saved);
     EXPECT_NEAR(j["beacons"][1]["x_m"].get<double>(), 1.50, px);
     EXPECT_NEAR(j["beacons"][1]["y_m"].get<double>(), 2.08, px);
   }
-
-  std::string dir_, scene_, out_;
 };
 
 TEST_F(TuneState, HeatmapOffMovesEveryWidgetAtOnce) {
