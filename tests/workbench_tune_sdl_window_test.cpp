@@ -149,21 +149,37 @@ std::string StartXvfb(std::unique_ptr<Child>* xvfb) {
   return display;
 }
 
+// a scratch folder with two copies of scenes/eurobot.json, window/ for the real window and
+// headless/ for the replay of `script`, which has run.
+struct Replay {
+  std::string dir, window_dir, headless_dir;
+  CliResult headless;
+};
+
+Replay ReplayHeadless(const std::string& name, const std::string& script) {
+  Replay r;
+  r.dir = ScratchDir(name);
+  r.window_dir = r.dir + "/window";
+  r.headless_dir = r.dir + "/headless";
+  for (const std::string& d : {r.window_dir, r.headless_dir}) {
+    std::filesystem::create_directories(d);
+    std::filesystem::copy_file(SourcePath("scenes/eurobot.json"), d + "/tune.json");
+  }
+  std::ofstream(r.dir + "/run.tune") << script;
+  r.headless = RunBeams({"tune", r.headless_dir + "/tune.json", "--headless", "--script", r.dir + "/run.tune", "-o", r.headless_dir},
+                        "DISPLAY= WAYLAND_DISPLAY=");
+  return r;
+}
+
 TEST(TuneWindow, DragSaveAndScreenshotUnderXvfb) {
   std::unique_ptr<Child> xvfb;
   const std::string display = StartXvfb(&xvfb);
   if (display.empty()) GTEST_SKIP() << "Xvfb could not start (is Debian's xvfb installed?)";
 
-  const std::string dir = ScratchDir("tune-window");
-  const std::string window_dir = dir + "/window", headless_dir = dir + "/headless";
-  for (const std::string& d : {window_dir, headless_dir}) {
-    std::filesystem::create_directories(d);
-    std::filesystem::copy_file(SourcePath("scenes/eurobot.json"), d + "/tune.json");
-  }
   // the headless replay gives the mouse path and the frame to expect.
-  std::ofstream(dir + "/run.tune") << "snapshot start.png\ndrag beacon 2 to 1.50 2.08\nkey s\nsnapshot frame.png\n";
-  const CliResult h = RunBeams({"tune", headless_dir + "/tune.json", "--headless", "--script", dir + "/run.tune", "-o", headless_dir},
-                               "DISPLAY= WAYLAND_DISPLAY=");
+  const Replay replay = ReplayHeadless("tune-window", "snapshot start.png\ndrag beacon 2 to 1.50 2.08\nkey s\nsnapshot frame.png\n");
+  const std::string &dir = replay.dir, &window_dir = replay.window_dir, &headless_dir = replay.headless_dir;
+  const CliResult& h = replay.headless;
   ASSERT_EQ(h.exit_code, 0) << h.err;
   std::smatch m;
   ASSERT_TRUE(std::regex_search(h.out, m, std::regex(R"(\[press (\d+),(\d+) release (\d+),(\d+)\])"))) << h.out;
@@ -230,15 +246,10 @@ TEST(TuneWindow, ResizeLaysOutAgainAndCtrlCIsExit130) {
   std::unique_ptr<Child> xvfb;
   const std::string display = StartXvfb(&xvfb);
   if (display.empty()) GTEST_SKIP() << "Xvfb could not start (is Debian's xvfb installed?)";
-  const std::string dir = ScratchDir("tune-window-resize");
-  const std::string window_dir = dir + "/window", headless_dir = dir + "/headless";
-  for (const std::string& d : {window_dir, headless_dir}) {
-    std::filesystem::create_directories(d);
-    std::filesystem::copy_file(SourcePath("scenes/eurobot.json"), d + "/tune.json");
-  }
-  std::ofstream(dir + "/run.tune") << "snapshot start.png\nresize 1100 700\nsnapshot resized.png\nkey +\nsnapshot edited.png\n";
-  const CliResult h = RunBeams({"tune", headless_dir + "/tune.json", "--headless", "--script", dir + "/run.tune", "-o", headless_dir},
-                               "DISPLAY= WAYLAND_DISPLAY=");
+  const Replay replay =
+      ReplayHeadless("tune-window-resize", "snapshot start.png\nresize 1100 700\nsnapshot resized.png\nkey +\nsnapshot edited.png\n");
+  const std::string &dir = replay.dir, &window_dir = replay.window_dir, &headless_dir = replay.headless_dir;
+  const CliResult& h = replay.headless;
   ASSERT_EQ(h.exit_code, 0) << h.err;
 
   const std::string env = "DISPLAY=" + display + " ";
