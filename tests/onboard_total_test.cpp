@@ -31,8 +31,13 @@ double HeadingError(double a, double b) { return std::abs(WrapPi(a - b)); }
 
 const Beacons kEurobot = {Eigen::Vector2d(-0.062, -0.062), Eigen::Vector2d(-0.062, 2.062), Eigen::Vector2d(3.062, 1.0)};
 
-// the paper's algorithm as published (three cotangents, the power centre), for comparison.
-Eigen::Vector2d PublishedPosition(const Beacons& b, const std::array<double, 3>& a) {
+// the paper's algorithm as published (three cotangents, the power centre), for comparison:
+// the position and the paper's D.
+struct Published {
+  Eigen::Vector2d pos_m;
+  double d = 0.0;
+};
+Published PublishedTotal(const Beacons& b, const std::array<double, 3>& a) {
   const double x1 = b[0].x() - b[1].x(), y1 = b[0].y() - b[1].y();
   const double x3 = b[2].x() - b[1].x(), y3 = b[2].y() - b[1].y();
   const double t12 = 1.0 / std::tan(a[1] - a[0]), t23 = 1.0 / std::tan(a[2] - a[1]);
@@ -42,7 +47,7 @@ Eigen::Vector2d PublishedPosition(const Beacons& b, const std::array<double, 3>&
   const double x31 = (x3 + x1) + t31 * (y3 - y1), y31 = (y3 + y1) - t31 * (x3 - x1);
   const double k31 = x1 * x3 + y1 * y3 + t31 * (x1 * y3 - x3 * y1);
   const double d = (x12 - x23) * (y23 - y31) - (y12 - y23) * (x23 - x31);
-  return {b[1].x() + k31 * (y12 - y23) / d, b[1].y() + k31 * (x23 - x12) / d};
+  return {{b[1].x() + k31 * (y12 - y23) / d, b[1].y() + k31 * (x23 - x12) / d}, d};
 }
 
 // 200 000 random poses, the beacons' circle (through the table) included: within 10 nm
@@ -63,7 +68,7 @@ TEST(Total, ExactBearingsWithinTenNanometresOnTheTable) {
       continue;
     }
     ASSERT_TRUE(r.ok()) << r.message << " at " << p.transpose();
-    if ((PublishedPosition(kEurobot, a) - p).norm() > kExactBearingsTolerance_m) {
+    if ((PublishedTotal(kEurobot, a).pos_m - p).norm() > kExactBearingsTolerance_m) {
       ++published_off;
       continue;
     }
@@ -109,24 +114,13 @@ TEST(Total, RecoversRandomPosesWithRandomBeaconsInAnyOrder) {
   EXPECT_GE(checked, kMinChecked);
 }
 
-// the paper's D from its own formulas (cotangents), for a generic pose.
-double PaperD(const Beacons& b, const std::array<double, 3>& a) {
-  const double x1 = b[0].x() - b[1].x(), y1 = b[0].y() - b[1].y();
-  const double x3 = b[2].x() - b[1].x(), y3 = b[2].y() - b[1].y();
-  const double t12 = 1.0 / std::tan(a[1] - a[0]), t23 = 1.0 / std::tan(a[2] - a[1]);
-  const double t31 = (1.0 - t12 * t23) / (t12 + t23);
-  const double x12 = x1 + t12 * y1, y12 = y1 - t12 * x1;
-  const double x23 = x3 - t23 * y3, y23 = y3 + t23 * x3;
-  const double x31 = (x3 + x1) + t31 * (y3 - y1), y31 = (y3 + y1) - t31 * (x3 - x1);
-  return (x12 - x23) * (y23 - y31) - (y12 - y23) * (x23 - x31);
-}
 
 TEST(Total, ReliabilityIsThePapersOneOverD) {
   for (const Eigen::Vector2d& p : {Eigen::Vector2d(1.0, 0.7), Eigen::Vector2d(2.5, 1.5), Eigen::Vector2d(0.3, 1.9)}) {
     const std::array<double, 3> a = Bearings(kEurobot, p, 0.4);
     const TotalResult r = Total(kEurobot, a);
     ASSERT_TRUE(r.ok());
-    EXPECT_NEAR(r.reliability, 1.0 / std::abs(PaperD(kEurobot, a)), 1e-9 * r.reliability);
+    EXPECT_NEAR(r.reliability, 1.0 / std::abs(PublishedTotal(kEurobot, a).d), 1e-9 * r.reliability);
   }
 }
 
