@@ -2,6 +2,7 @@
 // BEAMS_EXE and BEAMS_SOURCE_DIR are set by tests/CMakeLists.txt.
 #pragma once
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -70,6 +71,10 @@ inline CliResult RunBeamsWith(const std::vector<std::string>& args, const RunSpe
   if (spec.interrupt_after_s > 0.0) r.exit_code = std::atoi(ReadText(base + ".rc").c_str());
   r.out = ReadText(base + ".out");
   r.err = ReadText(base + ".err");
+  // killed by a signal other than the test's own Ctrl-C (a sanitizer's abort, a crash): its
+  // stderr goes to the test log whatever the test prints, so the cause can be read.
+  if (r.exit_code > 128 && r.exit_code != 128 + SIGINT)
+    std::fprintf(stderr, "beams killed by signal %d; its stderr:\n%s\n", r.exit_code - 128, r.err.c_str());
   for (const char* ext : {".out", ".err", ".rc"}) std::remove((base + ext).c_str());
   return r;
 }
