@@ -1,5 +1,8 @@
 #include "engine/onboard_defs.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace beams {
 
 DecoderDef MakeDecoderDef(const SceneDef& scene) {
@@ -10,9 +13,15 @@ DecoderDef MakeDecoderDef(const SceneDef& scene) {
   d.bit_tolerance = s.bit_tolerance;
   d.min_code_hits = s.min_code_hits;
   d.min_window_bits = s.min_window_bits;
+  d.grid_tolerance_bits = s.grid_tolerance_bits;
+  // the simulated beacons' clocks are known: the grid widens by the largest of their errors.
+  d.clock_drift_ppm = 0.0;
   d.steps_per_turn = s.steps_per_turn;
   d.zero_reference_rad = s.zero_reference_rad;
-  for (const BeaconDef& b : scene.beacons) d.codes.push_back(b.code);
+  for (const BeaconDef& b : scene.beacons) {
+    d.codes.push_back(b.code);
+    d.clock_drift_ppm = std::max(d.clock_drift_ppm, std::abs(b.drift_ppm));
+  }
   return d;
 }
 

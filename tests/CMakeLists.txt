@@ -1,5 +1,6 @@
 # GoogleTest suites, one per source file (engine/foo.cpp <-> tests/engine_foo_test.cpp);
-# CLI suites run the built `beams` through tests/cli_runner.h.
+# CLI suites run the built `beams` through tests/cli_runner.h (workbench/cli_common.h is also
+# tested in the test process, so beams_cli_tests links the CLI library).
 include(GoogleTest)
 
 add_subdirectory(fuzz)
@@ -59,6 +60,7 @@ target_link_libraries(beams_engine_tests PRIVATE beams::engine GTest::gtest_main
 gtest_discover_tests(beams_engine_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(beams_cli_tests
+  workbench_cli_common_test.cpp
   workbench_cli_contract_test.cpp
   workbench_cli_test.cpp
   workbench_determinism_test.cpp
@@ -74,7 +76,7 @@ add_executable(beams_cli_tests
 target_compile_definitions(beams_cli_tests PRIVATE BEAMS_EXE="$<TARGET_FILE:beams>" BEAMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BEAMS_BINARY_DIR="${PROJECT_BINARY_DIR}" BEAMS_CMAKE="${CMAKE_COMMAND}" BEAMS_INSTALL_BINDIR="${CMAKE_INSTALL_BINDIR}")
 target_include_directories(beams_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(beams_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json beams_warnings)
+target_link_libraries(beams_cli_tests PRIVATE beams::cli GTest::gtest_main nlohmann_json::nlohmann_json beams_warnings)
 add_dependencies(beams_cli_tests beams)
 gtest_discover_tests(beams_cli_tests DISCOVERY_TIMEOUT 60)
 
@@ -87,6 +89,7 @@ add_executable(beams_render_tests
   workbench_render_draw_test.cpp
   workbench_render_image_test.cpp
   workbench_render_layers_test.cpp
+  workbench_render_scene_frame_test.cpp
   workbench_render_scene_render_test.cpp
   workbench_render_snapshot_test.cpp
   workbench_render_snapshots_test.cpp
@@ -102,6 +105,7 @@ gtest_discover_tests(beams_render_tests DISCOVERY_TIMEOUT 60
 # `beams tune` (docs/workbench.md): the script reader, the interaction model, the saved
 # file, headless replays of the built `beams`, and watch mode; DISPLAY is unset.
 add_executable(beams_tune_tests
+  workbench_tune_analysis_test.cpp
   workbench_tune_headless_test.cpp
   workbench_tune_scene_patch_test.cpp
   workbench_tune_script_test.cpp

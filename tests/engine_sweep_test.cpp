@@ -339,32 +339,50 @@ TEST(SweepGhosts, AShinySegmentShowsTheMirrorImage) {
   }
 }
 
-TEST(SweepInterference, AnIrSourceHardlyEverPassesForABeacon) {
-  // random bursts 10..200 us at 20 kHz while in view: the beacon's own window is accepted
-  // every turn, the source's almost never. With this seed one of its 50 windows (turn 5, at
-  // 357.8 deg) happens to hold C1's pattern and is accepted as C1: the decoder has no
-  // defence against a burst train that matches a code.
+// the decoded windows of one beacon and an IR source (random bursts 10..200 us at 20 kHz
+// while in view) over `turns` turns: accepted near the beacon's bearing, accepted elsewhere
+// (the source taken for a beacon), and the source's windows.
+struct IrRun {
+  int own = 0, elsewhere = 0, interference = 0;
+};
+IrRun RunWithIrSource(uint64_t seed, int turns, double grid_tolerance_bits) {
   SceneDef s = DefaultScene();
+  s.seed = seed;
   s.beacons.resize(1);
   s.ir_sources.push_back(IrSourceDef{"lamp", {3.1, 1.9}, 0.1, 20000.0, 10e-6, 200e-6});
+  s.sensor.grid_tolerance_bits = grid_tolerance_bits;
   Sweep sweep(s, 0);
   std::vector<Edge> edges;
   std::vector<WindowTruth> truths;
-  for (int k = 0; k < 50; ++k) sweep.Turn(s.robots[0].pose, &edges, &truths);
+  for (int k = 0; k < turns; ++k) sweep.Turn(s.robots[0].pose, &edges, &truths);
   sweep.Flush(&edges);
-  int interference = 0;
-  for (const WindowTruth& t : truths) interference += t.kind == WindowKind::kInterference;
-  EXPECT_EQ(interference, 50);
-  int own = 0, elsewhere = 0;
+  IrRun run;
+  for (const WindowTruth& t : truths) run.interference += t.kind == WindowKind::kInterference;
   const double bearing_rad = ViewBeacon(s, 0, s.robots[0].pose).bearing_rad;
   for (const Detection& d : DecodeAll(MakeDecoderDef(s), edges)) {
     if (d.status != DetectionStatus::kAccepted) continue;
     // the beacon's own window is within a degree of its bearing.
-    if (std::abs(WrapPi(d.phi_b_rad - bearing_rad)) < DegToRad(1.0)) ++own;
-    else ++elsewhere;
+    if (std::abs(WrapPi(d.phi_b_rad - bearing_rad)) < DegToRad(1.0)) ++run.own;
+    else ++run.elsewhere;
   }
-  EXPECT_EQ(own, 50);
-  EXPECT_LE(elsewhere, 1);
+  return run;
+}
+
+TEST(SweepInterference, AnIrSourceNeverPassesForABeacon) {
+  // 5 seeds x 120 turns: 600 windows of the source, none accepted, while the beacon's own
+  // window is accepted every turn. The bit grid (docs/model.md "Bit grid") is the defence:
+  // without it, about one window in 50 holds C1's pattern at one phase and is accepted.
+  int windows = 0, own = 0, without_grid = 0;
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    const IrRun run = RunWithIrSource(seed, 120, SensorDef{}.grid_tolerance_bits);
+    windows += run.interference;
+    own += run.own;
+    EXPECT_EQ(run.elsewhere, 0) << "seed " << seed;
+    without_grid += RunWithIrSource(seed, 120, 0.0).elsewhere;
+  }
+  EXPECT_EQ(windows, 600);
+  EXPECT_EQ(own, 600);
+  EXPECT_GE(without_grid, 3) << "the source's bursts no longer fit C1 now and then: the test lost its point";
 }
 
 }  // namespace

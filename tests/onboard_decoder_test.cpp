@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+
 #include "engine/onboard/units.h"
 
 namespace beams {
@@ -252,6 +255,82 @@ TEST(Decoder, AdvanceClosesAWindowAfterTheTimeout) {
   EXPECT_EQ(out.size(), 1u);
 }
 
+// the edges of `code` looping from tick 0 with bits of `bit_ticks` (a beacon whose clock
+// runs off the decoder's), seen inside [0, to].
+std::vector<Edge> DriftedCodeEdges(const Code& code, double bit_ticks, int64_t to) {
+  std::vector<Edge> edges;
+  const size_t n = code.bits.size();
+  bool on = false;
+  for (int64_t t = 0; t < to; ++t) {
+    const bool now = code.bits[static_cast<size_t>(std::floor((static_cast<double>(t) + 0.5) / bit_ticks)) % n] != 0;
+    if (now != on) edges.push_back(Edge{t, static_cast<uint8_t>(now)});
+    on = now;
+  }
+  if (on) edges.push_back(Edge{to, 0});
+  return edges;
+}
+
+TEST(Decoder, AnEdgeOffTheBitGridIsRefused) {
+  // C3 = 111 0 1111111 0 from tick 1000 seen over [1010, 1650]; the third rising edge
+  // (edges[4], tick 1240, 8 bits after the second at 1080) moved later by k ticks: the gap
+  // before it grows by k and the burst after it shrinks by k, both within the 0.4-bit
+  // tolerance, but the edge leaves the grid of the rising edges beyond 0.2 bit = 4 ticks.
+  for (const int64_t k : {int64_t{3}, int64_t{4}, int64_t{5}, int64_t{7}}) {
+    std::vector<Edge> edges = CodeEdges(FamilyCode(3, 5), 1000, 1010, 1650);
+    ASSERT_EQ(edges[4], (Edge{1240, 1}));
+    edges[4].tick += k;
+    const std::vector<Detection> det = DecodeAll(TestDef(), edges);
+    ASSERT_EQ(det.size(), 1u) << k;
+    EXPECT_EQ(det[0].bad_durations, 0) << k;
+    if (k <= 4) {
+      EXPECT_EQ(det[0].status, DetectionStatus::kAccepted) << k << ": " << det[0].reason;
+      continue;
+    }
+    EXPECT_EQ(det[0].status, DetectionStatus::kOffGrid) << k;
+    EXPECT_EQ(det[0].id, -1);
+    // the moved edge is the one named: (edges[4] - first rise) in bits.
+    const double at_bits = static_cast<double>(edges[4].tick - 1010) / kBit;
+    char at[32];
+    std::snprintf(at, sizeof at, "edge %.3g bits", at_bits);
+    EXPECT_NE(det[0].reason.find(at), std::string::npos) << det[0].reason;
+    EXPECT_NE(det[0].reason.find("fits C3"), std::string::npos) << det[0].reason;
+    // off: the window is accepted as before the grid existed.
+    DecoderDef off = TestDef();
+    off.grid_tolerance_bits = 0.0;
+    EXPECT_EQ(DecodeAll(off, edges)[0].status, DetectionStatus::kAccepted) << k;
+  }
+  EXPECT_STREQ(ToString(DetectionStatus::kOffGrid), "off_grid");
+}
+
+TEST(Decoder, LongerBurstsKeepTheirEdgesOnTheGrid) {
+  // a receiver that lengthens every burst by 0.35 bit moves every falling edge alike: each
+  // polarity is checked against its own first edge, so the window stays accepted.
+  std::vector<Edge> edges = CodeEdges(FamilyCode(3, 5), 1000, 1010, 1650);
+  for (size_t i = 1; i + 1 < edges.size(); ++i)
+    if (edges[i].level == 0) edges[i].tick += 7;
+  const std::vector<Detection> det = DecodeAll(TestDef(), edges);
+  ASSERT_EQ(det.size(), 1u);
+  EXPECT_EQ(det[0].status, DetectionStatus::kAccepted) << det[0].reason;
+}
+
+TEST(Decoder, TheGridWidensWithTheClockDrift) {
+  // C2 at bits 1 % long (10000 ppm) for 40 bits: the last interior edges sit about 0.38
+  // bit late on the decoder's grid, every run within 0.09 bit of its length.
+  const std::vector<Edge> edges = DriftedCodeEdges(FamilyCode(2, 5), kBit * 1.01, 40 * kBit);
+  DecoderDef def = TestDef();
+  def.clock_drift_ppm = 100.0;
+  std::vector<Detection> det = DecodeAll(def, edges);
+  ASSERT_EQ(det.size(), 1u);
+  EXPECT_EQ(det[0].status, DetectionStatus::kOffGrid) << det[0].reason;
+  EXPECT_EQ(det[0].bad_durations, 0);
+  // the drift allowed: 0.2 bit + 1 % of the distance (0.36 bit at 36 bits).
+  def.clock_drift_ppm = 10000.0;
+  det = DecodeAll(def, edges);
+  ASSERT_EQ(det.size(), 1u);
+  EXPECT_EQ(det[0].status, DetectionStatus::kAccepted) << det[0].reason;
+  EXPECT_EQ(det[0].id, 1);
+}
+
 TEST(Decoder, ValidateRejectsBadDefinitions) {
   DecoderDef def = TestDef();
   std::string why;
@@ -265,6 +344,18 @@ TEST(Decoder, ValidateRejectsBadDefinitions) {
   def.min_window_bits = -1.0;
   EXPECT_FALSE(def.Validate(&why));
   EXPECT_NE(why.find("min_window_bits"), std::string::npos) << why;
+  for (const double tolerance : {-0.1, 0.5}) {
+    def = TestDef();
+    def.grid_tolerance_bits = tolerance;
+    EXPECT_FALSE(def.Validate(&why)) << tolerance;
+    EXPECT_NE(why.find("grid_tolerance_bits"), std::string::npos) << why;
+  }
+  def = TestDef();
+  def.grid_tolerance_bits = 0.0;
+  EXPECT_TRUE(def.Validate(&why)) << why;
+  def.clock_drift_ppm = -1.0;
+  EXPECT_FALSE(def.Validate(&why));
+  EXPECT_NE(why.find("clock_drift_ppm"), std::string::npos) << why;
 }
 
 }  // namespace

@@ -3,8 +3,13 @@
 // file on a full disk, a rename that fails after the temporary file exists), 2 (bad input:
 // one message naming the file or option, the field, what was expected and what was found;
 // no output file) and 130 (Ctrl-C while the command works, with its output file open where
-// the command opens one early: no file and no temporary file left).
+// the command opens one early: no file and no temporary file left; what it has done so far
+// printed where it prints a partial result). A streaming command is fed without end by a
+// generator on its standard input, so the Ctrl-C always finds it at work.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -35,9 +40,17 @@ struct Case {
   std::vector<std::string> err;    // every one must be in stderr ("@" replaced too)
   std::string out = "";            // must be in stdout
   std::string output = "";         // the output file: exists after exit 0, else must not
+  std::string feed = "";           // a shell command whose output is the command's stdin ("@" replaced)
 };
 
 const std::string kScene = SourcePath("scenes/eurobot.json");
+// a capture without end: C1 (1 0 111111111 0, 19.25-tick bits) for three code periods once
+// a turn, for ever.
+const std::string kEndlessCapture =
+    "awk 'BEGIN { print \"tick,level\"; for (k = 0; ; k++) for (i = 0; i < 3; i++) { o = k * 62400 + i * 231; "
+    "printf \"%d,1\\n%d,0\\n%d,1\\n%d,0\\n\", o, o + 19, o + 39, o + 212 } }'";
+// bearing sets without end, the hand case of the plain triangulate rows.
+const std::string kEndlessBearings = "echo bearing1_deg,bearing2_deg,bearing3_deg; yes 200,330,100";
 const std::string kMatch = SourcePath("scenes/match.json");
 
 std::string Expand(std::string s, const std::string& dir) {
@@ -97,6 +110,8 @@ const std::vector<Case>& Table() {
       {"decode", How::kStdoutFull, {"decode", "@/in.edges.csv", "--scene", kScene}, 1, {"standard output: write failed"}},
       {"decode", How::kPlain, {"decode", "@/in.bad.csv", "--scene", kScene}, 2,
        {"@/in.bad.csv:3: expected a level 0 or 1, found \"7\""}},
+      {"decode", How::kInterrupt, {"decode", "-", "--scene", kScene, "--format", "csv"}, 130,
+       {"interrupted; no partial output file was left", "windows decoded and printed above"}, ",B1,", "", kEndlessCapture},
       // locate
       {"locate", How::kPlain, {"locate", kScene, "--turns", "2", "--format", "csv"}, 0, {}, "x_m"},
       {"locate", How::kStdoutFull, {"locate", kScene, "--turns", "5"}, 1, {"standard output: write failed"}},
@@ -127,6 +142,9 @@ const std::vector<Case>& Table() {
                                          "200", "--bearing", "330", "--bearing", "100"}, 1, {"standard output: write failed"}},
       {"triangulate", How::kPlain, {"triangulate", "--beacon", "0,0", "--beacon", "3,0", "--beacon", "0,x", "--bearing", "200",
                                     "--bearing", "330", "--bearing", "100"}, 2, {"--beacon #3 y: expected a finite number, found \"x\""}},
+      {"triangulate", How::kInterrupt, {"triangulate", "--beacon", "0,0", "--beacon", "3,0", "--beacon", "0,2", "--input", "-",
+                                        "--format", "csv"}, 130, {"interrupted; no partial output file was left"}, "\n2,0.72974228", "",
+       kEndlessBearings},
       // track
       {"track", How::kPlain, {"track", kMatch, "--duration", "1", "--summary"}, 0, {}, "rms_mm"},
       {"track", How::kStdoutFull, {"track", kMatch, "--duration", "1"}, 1, {"standard output: write failed"}},
@@ -150,12 +168,16 @@ const std::vector<Case>& Table() {
       {"render", How::kPlain, {"render", kScene, "-o", "/dev/full", "--size", "320x240", "--turns", "1"}, 1, {"/dev/full"}},
       {"render", How::kPlain, {"render", "@/in.bad.json", "-o", "@/scene.png"}, 2, kBadSceneMessage, "", "@/scene.png"},
       {"render", How::kPlain, {"render", kScene, "-o", "@/scene.png", "--size", "319x240"}, 2, {"--size", "319x240"}, "", "@/scene.png"},
+      {"render", How::kInterrupt, {"render", kScene, "-o", "@/scene.png", "--size", "320x240", "--turns", "100000"}, 130,
+       {"interrupted; no partial output file was left"}, "", "@/scene.png"},
       // snapshot
       {"snapshot", How::kPlain, {"snapshot", "compare", "@/in.a.png", "@/in.a.png"}, 0, {}},
       {"snapshot", How::kPlain, {"snapshot", "compare", "@/in.a.png", "@/in.b.png", "--diff", "/dev/full"}, 1, {"/dev/full"}},
       {"snapshot", How::kPlain, {"snapshot", "compare", "@/in.a.png", "@/in.bad.csv"}, 2, {"@/in.bad.csv"}},
       {"snapshot", How::kPlain, {"snapshot", "test", "@/no-scenes", "--baseline", "@"}, 2,
        {"SCENES: expected a folder, found no folder \"@/no-scenes\""}},
+      {"snapshot", How::kInterrupt, {"snapshot", "test", SourcePath("scenes"), "--baseline", SourcePath("snapshots"), "--report",
+                                     "@/in.report"}, 130, {"interrupted; no partial output file was left"}},
       // scene check (its exit 1 for warnings: tests/workbench_scene_check_cli_test.cpp)
       {"scene", How::kPlain, {"scene", "check", kScene}, 0, {}, "no warnings"},
       {"scene", How::kStdoutFull, {"scene", "check", kScene}, 1, {"standard output: write failed"}},
@@ -167,6 +189,8 @@ const std::vector<Case>& Table() {
       // a snapshot whose name is taken by a folder: the rename of its finished temporary file fails.
       {"tune", How::kPlain, {"tune", kScene, "--headless", "--script", "@/in.taken.tune", "-o", "@"}, 1,
        {"@/in.taken.tune:1: snapshot in.taken.png: @/in.taken.png: cannot rename the temporary file into place (Is a directory)"}},
+      {"tune", How::kInterrupt, {"tune", kScene, "--headless", "--script", "@/in.many.tune", "-o", "@/in.snaps"}, 130,
+       {"interrupted"}, "", "@/in.snaps/f399.png"},
   };
   return table;
 }
@@ -209,6 +233,11 @@ TEST(CliContract, EveryCommandHasEachExitCodeWithItsMessageAndNoPartialFile) {
     std::ofstream(dir + "/in.bad.tune") << "snapshot ok.png\ndrag beacon 2 to 1.5\n";
     std::ofstream(dir + "/in.taken.tune") << "snapshot in.taken.png\n";
     fs::create_directory(dir + "/in.taken.png");
+    {
+      std::ofstream many(dir + "/in.many.tune");
+      many << "drag beacon 2 to 1.50 2.08\n";
+      for (int k = 0; k < 400; ++k) many << "snapshot f" << k << ".png\n";
+    }
     std::ofstream(dir + "/in.cands.json")
         << R"({"beacons": [{"x_m": -0.062, "y_m": -0.062}, {"x_m": -0.062, "y_m": 2.062}, {"x_m": 3.062, "y_m": 1.0}],)"
            R"( "positioning": {"grid_mm": 100}, "placement": {"region": "candidates", "search_grid_mm": 200, "candidates": [)"
@@ -228,11 +257,26 @@ TEST(CliContract, EveryCommandHasEachExitCodeWithItsMessageAndNoPartialFile) {
     for (const std::string& a : c.args) what += " " + a;
     SCOPED_TRACE(what);
     CliResult r;
+    RunSpec interrupt = InterruptAfter(1.5);
+    interrupt.env = "DISPLAY= WAYLAND_DISPLAY=";
+    const std::string fifo = dir + "/in.fifo";
+    if (!c.feed.empty()) {
+      // the generator writes into a FIFO that the command reads as its stdin; it ends with a
+      // broken pipe when the command does (at the latest after 60 s).
+      ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+      std::system(("timeout 60 sh -c " + Quote(Expand(c.feed, dir)) + " > " + Quote(fifo) + " 2> /dev/null &").c_str());
+      interrupt.stdin_from = fifo;
+    }
     switch (c.how) {
       case How::kPlain: r = RunBeams(args, "DISPLAY= WAYLAND_DISPLAY="); break;
       case How::kStdoutFull: r = RunBeamsWith(args, StdoutTo("/dev/full", "DISPLAY= WAYLAND_DISPLAY=")); break;
-      case How::kInterrupt: r = RunBeamsWith(args, InterruptAfter(1.5)); break;
+      case How::kInterrupt: r = RunBeamsWith(args, interrupt); break;
       case How::kRenameFails: r = RunWithRenameFailure(args, Expand(c.output.empty() ? c.args.back() : c.output, dir)); break;
+    }
+    if (!c.feed.empty()) {
+      // a generator still waiting for its reader is let go (opened and closed: a broken pipe).
+      const int fd = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
+      if (fd >= 0) ::close(fd);
     }
     EXPECT_EQ(r.exit_code, c.exit_code) << r.err;
     for (const std::string& e : c.err) EXPECT_NE(r.err.find(Expand(e, dir)), std::string::npos) << Expand(e, dir) << "\n" << r.err;
@@ -252,7 +296,13 @@ TEST(CliContract, EveryCommandHasEachExitCodeWithItsMessageAndNoPartialFile) {
       std::vector<std::string> left = LeftBehind(dir);
       if (c.how == How::kRenameFails) std::erase(left, fs::path(Expand(c.args.back(), dir)).filename().string());
       EXPECT_TRUE(left.empty()) << "left behind: " << (left.empty() ? "" : left.front());
+      if (!c.output.empty()) {
+        EXPECT_FALSE(fs::exists(Expand(c.output, dir))) << Expand(c.output, dir);
+      }
     }
+    // no temporary file anywhere, in the folders a command made either.
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+      EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
     fs::remove_all(dir);
   }
 }

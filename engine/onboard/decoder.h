@@ -30,6 +30,12 @@ struct DecoderDef {
   double min_window_bits = 3.0;     // a window (Phi_w) narrower than this many bits is refused:
                                     // the shortest complete pattern of C1 (gap, burst, gap);
                                     // near the range limit the edges are noise. 0: off
+  double grid_tolerance_bits = 0.2; // every interior edge on the bit grid of the first interior
+                                    // edge of its polarity, within this many bits: a beacon's
+                                    // clock, not a burst train that happens to fit a code
+                                    // (docs/model.md "Bit grid"). 0: off
+  double clock_drift_ppm = 100.0;   // largest beacon clock error: the grid widens by this share
+                                    // of the distance from the reference edge
   int steps_per_turn = 62400;       // ticks per turn
   double zero_reference_rad = 0.0;  // turret angle at tick 0 (robot frame)
   std::vector<Code> codes;          // the code table; a detection's id indexes it
@@ -45,6 +51,8 @@ enum class DetectionStatus {
   kInconsistent,  // one code's patterns, but the window fits that code at no single phase
                   // (e.g. a second beacon hidden in a long merged burst)
   kNarrow,        // Phi_w below DecoderDef::min_window_bits: too weak a signal to trust
+  kOffGrid,       // one code at one phase, but an interior edge is off the bit grid: no
+                  // beacon's clock (an IR source whose bursts happen to fit a code)
 };
 const char* ToString(DetectionStatus status);
 
@@ -101,6 +109,9 @@ class Decoder {
     return ClassifyTicks(ticks);
   }
   int ClassifyTicks(int64_t ticks) const;
+  // the largest distance of an interior edge from its polarity's bit grid beyond what
+  // DecoderDef allows, in bits (<= 0: every edge on the grid); *at_bits: where it is.
+  double OffGrid_bits(size_t bursts, double* at_bits) const;
 
   // a gap, the burst after it and the next gap, at `offset` in the runs of `code`.
   struct Pattern {
