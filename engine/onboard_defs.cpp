@@ -13,7 +13,10 @@ DecoderDef MakeDecoderDef(const SceneDef& scene) {
   d.bit_tolerance = s.bit_tolerance;
   d.min_code_hits = s.min_code_hits;
   d.min_window_bits = s.min_window_bits;
-  d.grid_tolerance_bits = s.grid_tolerance_bits;
+  d.grid_sigmas = s.grid_sigmas;
+  // the receiver's interior edge jitter (engine/sweep.h), in ticks.
+  d.rise_jitter_ticks = s.receiver.edge_jitter ? s.noise.edge_rise_jitter_s * s.timer_hz : 0.0;
+  d.fall_jitter_ticks = s.receiver.edge_jitter ? s.noise.edge_fall_jitter_s * s.timer_hz : 0.0;
   // the simulated beacons' clocks are known: the grid widens by the largest of their errors.
   d.clock_drift_ppm = 0.0;
   d.steps_per_turn = s.steps_per_turn;

@@ -66,7 +66,7 @@ void ParseSensor(JsonReader r, SensorDef* d) {
   d->bit_tolerance = r.Number("bit_tolerance", d->bit_tolerance, 0.05, 0.49);
   d->min_code_hits = r.Integer("min_code_hits", d->min_code_hits, 1, 1000);
   d->min_window_bits = r.Number("min_window_bits", d->min_window_bits, 0.0, 1e6);
-  d->grid_tolerance_bits = r.Number("grid_tolerance_bits", d->grid_tolerance_bits, 0.0, 0.49);
+  d->grid_sigmas = r.Number("grid_sigmas", d->grid_sigmas, 0.0, 1000.0);
   d->lens_area_m2 = Mm2ToM2(r.PositiveNumber("lens_area_mm2", d->lens_area_m2 * 1e6));
   d->threshold_w = r.PositiveNumber("threshold_nw", d->threshold_w * 1e9) * 1e-9;
   d->fov_sigma_rad = DegToRad(r.Number("fov_sigma_deg", RadToDeg(d->fov_sigma_rad), 0.01, 45.0));
@@ -507,7 +507,7 @@ std::string SceneToJson(const SceneDef& s) {
   sensor["bit_tolerance"] = d.bit_tolerance;
   sensor["min_code_hits"] = d.min_code_hits;
   sensor["min_window_bits"] = d.min_window_bits;
-  sensor["grid_tolerance_bits"] = d.grid_tolerance_bits;
+  sensor["grid_sigmas"] = d.grid_sigmas;
   sensor["lens_area_mm2"] = Clean(d.lens_area_m2 * 1e6);
   sensor["threshold_nw"] = Clean(d.threshold_w * 1e9);
   sensor["fov_sigma_deg"] = Clean(RadToDeg(d.fov_sigma_rad));

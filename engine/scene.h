@@ -93,7 +93,8 @@ struct SensorDef {
   double bit_tolerance = 0.4;         // a duration within +-tol bits of n bits is n bits
   int min_code_hits = 1;              // complete code patterns needed to accept a window
   double min_window_bits = 3.0;       // a window (Phi_w) shorter than this is refused (narrow)
-  double grid_tolerance_bits = 0.2;   // interior edges off the bit grid by more are refused (off_grid)
+  double grid_sigmas = 5.0;           // interior edges off the bit grid by more edge-jitter sigmas
+                                      // (plus a tick) are refused (off_grid); 0: off
   double lens_area_m2 = 113.1e-6;     // 12 mm lens: pi * 6^2 mm^2 (V-B)
   double threshold_w = 18.6e-9;       // receiver power threshold P_th (eq. 4)
   double fov_sigma_rad = 1.43 * 3.14159265358979323846 / 180.0;  // width of P_IR(phi)

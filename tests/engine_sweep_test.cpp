@@ -345,12 +345,12 @@ TEST(SweepGhosts, AShinySegmentShowsTheMirrorImage) {
 struct IrRun {
   int own = 0, elsewhere = 0, interference = 0;
 };
-IrRun RunWithIrSource(uint64_t seed, int turns, double grid_tolerance_bits) {
+IrRun RunWithIrSource(uint64_t seed, int turns, double grid_sigmas) {
   SceneDef s = DefaultScene();
   s.seed = seed;
   s.beacons.resize(1);
   s.ir_sources.push_back(IrSourceDef{"lamp", {3.1, 1.9}, 0.1, 20000.0, 10e-6, 200e-6});
-  s.sensor.grid_tolerance_bits = grid_tolerance_bits;
+  s.sensor.grid_sigmas = grid_sigmas;
   Sweep sweep(s, 0);
   std::vector<Edge> edges;
   std::vector<WindowTruth> truths;
@@ -368,21 +368,27 @@ IrRun RunWithIrSource(uint64_t seed, int turns, double grid_tolerance_bits) {
   return run;
 }
 
-TEST(SweepInterference, AnIrSourceNeverPassesForABeacon) {
-  // 5 seeds x 120 turns: 600 windows of the source, none accepted, while the beacon's own
-  // window is accepted every turn. The bit grid (docs/model.md "Bit grid") is the defence:
-  // without it, about one window in 50 holds C1's pattern at one phase and is accepted.
-  int windows = 0, own = 0, without_grid = 0;
-  for (uint64_t seed = 1; seed <= 5; ++seed) {
-    const IrRun run = RunWithIrSource(seed, 120, SensorDef{}.grid_tolerance_bits);
+TEST(SweepInterference, TheBitGridRefusesMostIrWindowsThatFitACode) {
+  // 20 seeds x 500 turns: 10000 windows of the source, the beacon's own window accepted
+  // every turn with the bit grid (docs/model.md "Bit grid") as without it. The source's
+  // decoder windows that fit C1 at one phase are short fragments (3 bursts: the lone 1-bit
+  // burst between two truncated 9-bit ones) with two interior edges per polarity, so the
+  // grid can only thin them out: over 60 seeds (30000 windows) 46 accepted without it, 11
+  // with it at 5 sigma, 8 at 2.5 sigma.
+  int windows = 0, own = 0, with_grid = 0, without_grid = 0;
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    const IrRun run = RunWithIrSource(seed, 500, SensorDef{}.grid_sigmas);
     windows += run.interference;
     own += run.own;
-    EXPECT_EQ(run.elsewhere, 0) << "seed " << seed;
-    without_grid += RunWithIrSource(seed, 120, 0.0).elsewhere;
+    with_grid += run.elsewhere;
+    const IrRun off = RunWithIrSource(seed, 500, 0.0);
+    EXPECT_EQ(off.own, 500) << "seed " << seed;
+    without_grid += off.elsewhere;
   }
-  EXPECT_EQ(windows, 600);
-  EXPECT_EQ(own, 600);
-  EXPECT_GE(without_grid, 3) << "the source's bursts no longer fit C1 now and then: the test lost its point";
+  EXPECT_EQ(windows, 10000);
+  EXPECT_EQ(own, 10000);
+  EXPECT_GE(without_grid, 4) << "the source's bursts no longer fit C1 now and then: the test lost its point";
+  EXPECT_LE(3 * with_grid, without_grid) << with_grid << " with the grid, " << without_grid << " without";
 }
 
 }  // namespace

@@ -271,34 +271,53 @@ std::vector<Edge> DriftedCodeEdges(const Code& code, double bit_ticks, int64_t t
 }
 
 TEST(Decoder, AnEdgeOffTheBitGridIsRefused) {
-  // C3 = 111 0 1111111 0 from tick 1000 seen over [1010, 1650]; the third rising edge
-  // (edges[4], tick 1240, 8 bits after the second at 1080) moved later by k ticks: the gap
-  // before it grows by k and the burst after it shrinks by k, both within the 0.4-bit
-  // tolerance, but the edge leaves the grid of the rising edges beyond 0.2 bit = 4 ticks.
-  for (const int64_t k : {int64_t{3}, int64_t{4}, int64_t{5}, int64_t{7}}) {
+  // C3 = 111 0 1111111 0 from tick 1000 seen over [1010, 1650]. The grid tolerances of the
+  // default receiver (5 sigma of the difference of two edges plus a tick, 20-tick bits):
+  // rising 5 sqrt(2) 0.375 + 1 = 3.65 ticks, falling 5 sqrt(2) 0.1875 + 1 = 2.33 ticks.
+  // Moving one interior edge later by k ticks changes the runs on both sides by k, well
+  // within the 0.4-bit (8-tick) run tolerance, but takes it off its polarity's grid past
+  // the tolerance: the third rising edge (edges[4], tick 1240), the second falling edge
+  // (edges[3], tick 1220).
+  struct Move {
+    size_t edge;
+    Edge at;
+    int64_t k;
+    bool accepted;
+  };
+  const Move moves[] = {{4, {1240, 1}, 3, true}, {4, {1240, 1}, 4, false}, {4, {1240, 1}, 7, false},
+                        {3, {1220, 0}, 2, true}, {3, {1220, 0}, 3, false}};
+  for (const Move& m : moves) {
     std::vector<Edge> edges = CodeEdges(FamilyCode(3, 5), 1000, 1010, 1650);
-    ASSERT_EQ(edges[4], (Edge{1240, 1}));
-    edges[4].tick += k;
+    ASSERT_EQ(edges[m.edge], m.at);
+    edges[m.edge].tick += m.k;
     const std::vector<Detection> det = DecodeAll(TestDef(), edges);
-    ASSERT_EQ(det.size(), 1u) << k;
-    EXPECT_EQ(det[0].bad_durations, 0) << k;
-    if (k <= 4) {
-      EXPECT_EQ(det[0].status, DetectionStatus::kAccepted) << k << ": " << det[0].reason;
+    ASSERT_EQ(det.size(), 1u);
+    SCOPED_TRACE(std::to_string(m.at.tick) + " + " + std::to_string(m.k) + ": " + det[0].reason);
+    EXPECT_EQ(det[0].bad_durations, 0);
+    if (m.accepted) {
+      EXPECT_EQ(det[0].status, DetectionStatus::kAccepted);
       continue;
     }
-    EXPECT_EQ(det[0].status, DetectionStatus::kOffGrid) << k;
+    EXPECT_EQ(det[0].status, DetectionStatus::kOffGrid);
     EXPECT_EQ(det[0].id, -1);
-    // the moved edge is the one named: (edges[4] - first rise) in bits.
-    const double at_bits = static_cast<double>(edges[4].tick - 1010) / kBit;
+    // the moved edge is the one named, (edge - first rise) in bits.
     char at[32];
-    std::snprintf(at, sizeof at, "edge %.3g bits", at_bits);
-    EXPECT_NE(det[0].reason.find(at), std::string::npos) << det[0].reason;
-    EXPECT_NE(det[0].reason.find("fits C3"), std::string::npos) << det[0].reason;
+    std::snprintf(at, sizeof at, "edge %.3g bits", static_cast<double>(edges[m.edge].tick - 1010) / kBit);
+    EXPECT_NE(det[0].reason.find(at), std::string::npos);
+    EXPECT_NE(det[0].reason.find("fits C3"), std::string::npos);
     // off: the window is accepted as before the grid existed.
     DecoderDef off = TestDef();
-    off.grid_tolerance_bits = 0.0;
-    EXPECT_EQ(DecodeAll(off, edges)[0].status, DetectionStatus::kAccepted) << k;
+    off.grid_sigmas = 0.0;
+    EXPECT_EQ(DecodeAll(off, edges)[0].status, DetectionStatus::kAccepted);
   }
+  // no jitter: the latch alone, one tick.
+  std::vector<Edge> edges = CodeEdges(FamilyCode(3, 5), 1000, 1010, 1650);
+  edges[4].tick += 2;
+  DecoderDef exact = TestDef();
+  exact.rise_jitter_ticks = exact.fall_jitter_ticks = 0.0;
+  EXPECT_EQ(DecodeAll(exact, edges)[0].status, DetectionStatus::kOffGrid);
+  edges[4].tick -= 1;
+  EXPECT_EQ(DecodeAll(exact, edges)[0].status, DetectionStatus::kAccepted);
   EXPECT_STREQ(ToString(DetectionStatus::kOffGrid), "off_grid");
 }
 
@@ -323,7 +342,7 @@ TEST(Decoder, TheGridWidensWithTheClockDrift) {
   ASSERT_EQ(det.size(), 1u);
   EXPECT_EQ(det[0].status, DetectionStatus::kOffGrid) << det[0].reason;
   EXPECT_EQ(det[0].bad_durations, 0);
-  // the drift allowed: 0.2 bit + 1 % of the distance (0.36 bit at 36 bits).
+  // the drift allowed: 1 % of the distance on top (0.36 bit at 36 bits).
   def.clock_drift_ppm = 10000.0;
   det = DecodeAll(def, edges);
   ASSERT_EQ(det.size(), 1u);
@@ -344,14 +363,18 @@ TEST(Decoder, ValidateRejectsBadDefinitions) {
   def.min_window_bits = -1.0;
   EXPECT_FALSE(def.Validate(&why));
   EXPECT_NE(why.find("min_window_bits"), std::string::npos) << why;
-  for (const double tolerance : {-0.1, 0.5}) {
+  for (const double sigmas : {-0.1, 1001.0, static_cast<double>(NAN)}) {
     def = TestDef();
-    def.grid_tolerance_bits = tolerance;
-    EXPECT_FALSE(def.Validate(&why)) << tolerance;
-    EXPECT_NE(why.find("grid_tolerance_bits"), std::string::npos) << why;
+    def.grid_sigmas = sigmas;
+    EXPECT_FALSE(def.Validate(&why)) << sigmas;
+    EXPECT_NE(why.find("grid_sigmas"), std::string::npos) << why;
   }
   def = TestDef();
-  def.grid_tolerance_bits = 0.0;
+  def.fall_jitter_ticks = -1.0;
+  EXPECT_FALSE(def.Validate(&why));
+  EXPECT_NE(why.find("fall_jitter_ticks"), std::string::npos) << why;
+  def = TestDef();
+  def.grid_sigmas = 0.0;
   EXPECT_TRUE(def.Validate(&why)) << why;
   def.clock_drift_ppm = -1.0;
   EXPECT_FALSE(def.Validate(&why));

@@ -59,8 +59,9 @@ bool DecoderDef::Validate(std::string* why) const {
   if (!(bit_tolerance > 0.0 && bit_tolerance < 0.5)) return fail("bit_tolerance must be in (0, 0.5)");
   if (min_code_hits < 1) return fail("min_code_hits must be >= 1");
   if (!(min_window_bits >= 0.0) || !std::isfinite(min_window_bits)) return fail("min_window_bits must be >= 0");
-  if (!(grid_tolerance_bits >= 0.0 && grid_tolerance_bits < 0.5))
-    return fail("grid_tolerance_bits must be in [0, 0.5) (0: off)");
+  if (!(grid_sigmas >= 0.0 && grid_sigmas <= 1000.0)) return fail("grid_sigmas must be in [0, 1000] (0: off)");
+  if (!(rise_jitter_ticks >= 0.0 && fall_jitter_ticks >= 0.0) || !std::isfinite(rise_jitter_ticks + fall_jitter_ticks))
+    return fail("rise_jitter_ticks and fall_jitter_ticks must be finite and >= 0");
   if (!(clock_drift_ppm >= 0.0 && clock_drift_ppm <= 1e5)) return fail("clock_drift_ppm must be in [0, 1e5]");
   if (steps_per_turn < 1) return fail("steps_per_turn must be >= 1");
   if (codes.empty()) return fail("the code table is empty");
@@ -115,19 +116,28 @@ int Decoder::ClassifyTicks(int64_t ticks) const {
   return ClassifyBits(static_cast<double>(ticks), def_.bit_ticks, def_.bit_tolerance);
 }
 
-double Decoder::OffGrid_bits(size_t bursts, double* at_bits) const {
+double Decoder::GridTolerance_bits(bool rising) const {
+  // the difference of two edges: sqrt(2) sigma; two latched ticks: under one tick apart.
+  const double sigma_ticks = rising ? def_.rise_jitter_ticks : def_.fall_jitter_ticks;
+  return (def_.grid_sigmas * std::sqrt(2.0) * sigma_ticks + 1.0) / def_.bit_ticks;
+}
+
+double Decoder::OffGrid_bits(size_t bursts, double* at_bits, double* allowed_bits) const {
   // falling edges f1 .. f(n-1) and rising edges r2 .. rn (the first rise and the last fall
   // are the window's, moved by the AGC and the threshold noise): each polarity against its
   // first edge, so that a receiver that lengthens every burst moves no edge off its grid.
   double worst = -1.0;
   for (size_t first : {size_t{1}, size_t{2}}) {
+    const double tolerance = GridTolerance_bits(first == 2);
     const size_t last = first == 1 ? 2 * bursts - 3 : 2 * bursts - 2;
     for (size_t k = first + 2; k <= last; k += 2) {
       const double bits = static_cast<double>(edges_[k] - edges_[first]) / def_.bit_ticks;
-      const double off = std::abs(bits - std::nearbyint(bits)) - def_.grid_tolerance_bits - 1e-6 * def_.clock_drift_ppm * bits;
+      const double allowed = tolerance + 1e-6 * def_.clock_drift_ppm * bits;
+      const double off = std::abs(bits - std::nearbyint(bits)) - allowed;
       if (off > worst) {
         worst = off;
         *at_bits = static_cast<double>(edges_[k] - edges_[0]) / def_.bit_ticks;
+        *allowed_bits = allowed;
       }
     }
   }
@@ -249,11 +259,12 @@ Detection Decoder::Analyse() {
                                      def_.bit_tolerance)) {
     d.status = DetectionStatus::kInconsistent;
     d.reason = "fits " + def_.codes[static_cast<size_t>(best)].name + " at no single phase (overlapping beacons?)";
-  } else if (double at_bits = 0.0; def_.grid_tolerance_bits > 0.0 && n >= 3 && OffGrid_bits(n, &at_bits) > 0.0) {
+  } else if (double at_bits = 0.0, allowed_bits = 0.0;
+             def_.grid_sigmas > 0.0 && n >= 3 && OffGrid_bits(n, &at_bits, &allowed_bits) > 0.0) {
     d.status = DetectionStatus::kOffGrid;
     char text[160];
     std::snprintf(text, sizeof text, "fits %s, but the edge %.3g bits into the window is off its bit grid by over %.3g bits",
-                  def_.codes[static_cast<size_t>(best)].name.c_str(), at_bits, def_.grid_tolerance_bits);
+                  def_.codes[static_cast<size_t>(best)].name.c_str(), at_bits, allowed_bits);
     d.reason = text;
   } else {
     d.status = DetectionStatus::kAccepted;

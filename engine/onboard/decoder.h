@@ -30,12 +30,14 @@ struct DecoderDef {
   double min_window_bits = 3.0;     // a window (Phi_w) narrower than this many bits is refused:
                                     // the shortest complete pattern of C1 (gap, burst, gap);
                                     // near the range limit the edges are noise. 0: off
-  double grid_tolerance_bits = 0.2; // every interior edge on the bit grid of the first interior
-                                    // edge of its polarity, within this many bits: a beacon's
-                                    // clock, not a burst train that happens to fit a code
-                                    // (docs/model.md "Bit grid"). 0: off
-  double clock_drift_ppm = 100.0;   // largest beacon clock error: the grid widens by this share
-                                    // of the distance from the reference edge
+  // the bit grid (docs/model.md "Bit grid"): every interior edge within grid_sigmas sigma of
+  // the difference of two edges of its polarity plus one tick (the latch) of a whole number
+  // of bits from the first interior edge of that polarity, widened by clock_drift_ppm of
+  // the distance: a beacon's clock, not a burst train that happens to fit a code. 0: off.
+  double grid_sigmas = 5.0;
+  double rise_jitter_ticks = 0.375;   // sigma of an interior rising edge (0.6 us at 625 kHz)
+  double fall_jitter_ticks = 0.1875;  // sigma of an interior falling edge (0.3 us)
+  double clock_drift_ppm = 100.0;     // the largest error of a beacon's clock
   int steps_per_turn = 62400;       // ticks per turn
   double zero_reference_rad = 0.0;  // turret angle at tick 0 (robot frame)
   std::vector<Code> codes;          // the code table; a detection's id indexes it
@@ -110,8 +112,11 @@ class Decoder {
   }
   int ClassifyTicks(int64_t ticks) const;
   // the largest distance of an interior edge from its polarity's bit grid beyond what
-  // DecoderDef allows, in bits (<= 0: every edge on the grid); *at_bits: where it is.
-  double OffGrid_bits(size_t bursts, double* at_bits) const;
+  // DecoderDef allows, in bits (<= 0: every edge on the grid); *at_bits: where it is, from
+  // the window's first edge, *allowed_bits: the tolerance it exceeds.
+  double OffGrid_bits(size_t bursts, double* at_bits, double* allowed_bits) const;
+  // the grid tolerance of a polarity (rising or falling edges), in bits, before drift.
+  double GridTolerance_bits(bool rising) const;
 
   // a gap, the burst after it and the next gap, at `offset` in the runs of `code`.
   struct Pattern {
