@@ -42,7 +42,10 @@ int InChild(const std::function<int()>& body, const std::string& err_path) {
   const pid_t pid = ::fork();
   if (pid == 0) {
     if (!std::freopen(err_path.c_str(), "w", stderr)) ::_exit(99);
-    ::_exit(body());
+    std::setvbuf(stderr, nullptr, _IONBF, 0);
+    const int code = body();
+    std::fflush(nullptr);
+    ::_exit(code);
   }
   int status = 0;
   ::waitpid(pid, &status, 0);

@@ -145,7 +145,7 @@ TEST(SceneFrame, OptionsComeFromTheRenderSectionAndAreChecked) {
     EXPECT_FALSE(bad.Validate(&why));
     EXPECT_EQ(why, "turns: expected 1..100000, found " + std::to_string(turns));
   }
-  for (const double k : {0.0, 10.5, NAN}) {
+  for (const double k : {0.0, 10.5, static_cast<double>(NAN)}) {
     FrameOptions bad;
     bad.ellipse_k_sigma = k;
     EXPECT_FALSE(bad.Validate(&why)) << k;

@@ -106,10 +106,11 @@ TEST(FrameCache, OnlyWhatAnEditTouchesIsComputedAgain) {
   EXPECT_FALSE(cache.last_mapped());
   EXPECT_EQ(cache.frame().scene.robots[0].pose.pos_m, Eigen::Vector2d(2.0, 0.5));
   for (const TurnRecord& rec : cache.frame().robots[0].turns)
-    for (const Observation& o : rec.observations)
-      if (o.in_range)
-        EXPECT_NEAR(o.truth.distance_m, (scene.beacons[static_cast<size_t>(o.beacon)].pos_m - Eigen::Vector2d(2.0, 0.5)).norm(),
-                    1e-9);
+    for (const Observation& o : rec.observations) {
+      if (!o.in_range) continue;
+      EXPECT_NEAR(o.truth.distance_m, (scene.beacons[static_cast<size_t>(o.beacon)].pos_m - Eigen::Vector2d(2.0, 0.5)).norm(),
+                  1e-9);
+    }
   // a beacon or the optics: both.
   for (const unsigned touched : {unsigned{kTouchedBeacons}, unsigned{kTouchedOptics}}) {
     cache.Update(scene, touched, false);
