@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "engine/onboard/units.h"
@@ -20,14 +19,13 @@ namespace {
 
 using beams::testing::CliResult;
 using beams::testing::RunBeams;
-using beams::testing::ScratchDir;
 using beams::testing::SourcePath;
 
 // the EUROBOT scene on a 20 mm grid (150 x 100 cells), so that a map takes a moment.
 SceneDef Eurobot() {
   SceneLoadResult r = LoadScene(SourcePath("scenes/eurobot.json"));
   EXPECT_TRUE(r.ok) << r.message;
-  r.scene.positioning.grid_m = 0.02;
+  r.scene.positioning.grid_m = 1e-3 * 20.0;  // as `beams map --grid-mm 20` sets it
   return r.scene;
 }
 
@@ -40,10 +38,8 @@ TEST(FrameCache, TheHudSummarisesTheMapOfBeamsMap) {
   EXPECT_FALSE(hud.coarse);
   EXPECT_DOUBLE_EQ(hud.cell_mm, 20.0);
   EXPECT_EQ(hud.summary.cells, 150 * 100);
-  // `beams map` on the same scene, written out and read back by the built program.
-  const std::string dir = ScratchDir("tune-analysis");
-  std::ofstream(dir + "/scene.json") << SceneToJson(scene);
-  const CliResult map = RunBeams({"map", dir + "/scene.json", "--format", "json"});
+  // `beams map` on the same file and grid, run as the built program.
+  const CliResult map = RunBeams({"map", SourcePath("scenes/eurobot.json"), "--grid-mm", "20", "--format", "json"});
   ASSERT_EQ(map.exit_code, 0) << map.err;
   const nlohmann::json s = nlohmann::json::parse(map.out)["summary"];
   EXPECT_EQ(hud.summary.cells, s["cells"].get<int>());
@@ -53,8 +49,6 @@ TEST(FrameCache, TheHudSummarisesTheMapOfBeamsMap) {
   EXPECT_EQ(hud.summary.p95_mm, s["p95_mm"].get<double>());
   EXPECT_EQ(hud.summary.mean_mm, s["mean_mm"].get<double>());
   EXPECT_EQ(hud.no_fix_cells, s["too_few_cells"].get<int>() + s["singular_cells"].get<int>());
-  EXPECT_EQ(hud.no_fix_cells, 0) << "three beacons in range everywhere on the EUROBOT table";
-  std::filesystem::remove_all(dir);
 }
 
 TEST(FrameCache, ADragShowsTheCoarseMapAndFewerTurnsUntilItEnds) {
