@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -168,7 +169,8 @@ const std::vector<Case>& Table() {
       {"render", How::kPlain, {"render", kScene, "-o", "/dev/full", "--size", "320x240", "--turns", "1"}, 1, {"/dev/full"}},
       {"render", How::kPlain, {"render", "@/in.bad.json", "-o", "@/scene.png"}, 2, kBadSceneMessage, "", "@/scene.png"},
       {"render", How::kPlain, {"render", kScene, "-o", "@/scene.png", "--size", "319x240"}, 2, {"--size", "319x240"}, "", "@/scene.png"},
-      {"render", How::kInterrupt, {"render", kScene, "-o", "@/scene.png", "--size", "320x240", "--turns", "100000"}, 130,
+      // the heatmap of a 1 mm grid: 6 million cells.
+      {"render", How::kInterrupt, {"render", "@/in.fine.json", "-o", "@/scene.png", "--size", "320x240", "--layers", "+heatmap"}, 130,
        {"interrupted; no partial output file was left"}, "", "@/scene.png"},
       // snapshot
       {"snapshot", How::kPlain, {"snapshot", "compare", "@/in.a.png", "@/in.a.png"}, 0, {}},
@@ -234,6 +236,9 @@ TEST(CliContract, EveryCommandHasEachExitCodeWithItsMessageAndNoPartialFile) {
     std::ofstream(dir + "/in.taken.tune") << "snapshot in.taken.png\n";
     fs::create_directory(dir + "/in.taken.png");
     {
+      nlohmann::json fine = nlohmann::json::parse(ReadText(kScene));
+      fine["positioning"]["grid_mm"] = 1;
+      std::ofstream(dir + "/in.fine.json") << fine.dump();
       std::ofstream many(dir + "/in.many.tune");
       many << "drag beacon 2 to 1.50 2.08\n";
       for (int k = 0; k < 400; ++k) many << "snapshot f" << k << ".png\n";
