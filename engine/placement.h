@@ -34,7 +34,7 @@ struct PlacementOptions {
   double candidate_step_m = 0.1;   // spacing of the candidate spots in a band or polygon
   int max_sweeps = 6;            // coordinate-descent sweeps per start
   int starts = 4;                // deterministic starting placements besides the scene's
-  double collision_margin_rad = 0.0;  // keep every pair's bearing gap this far above the collision limit
+  double collision_margin_rad = kDefaultCollisionMargin_rad;  // keep every pair's bearing gap this far above the collision limit (0 allowed)
   int threads = 1;               // worker threads (0: every hardware thread); the result is the same on any
 
   bool Validate(std::string* why) const;
@@ -58,7 +58,8 @@ struct PlacementScore {
 // every mm for collisions); with kMax and 3 beacons whose circle crosses the table, the
 // objective is singular_sigma_m. On `threads` threads (0: every hardware thread).
 PlacementScore ScorePlacement(const SceneDef& scene, const std::vector<Eigen::Vector2d>& beacons_m,
-                              PlacementObjective objective, double grid_m, double collision_margin_rad = 0.0,
+                              PlacementObjective objective, double grid_m,
+                              double collision_margin_rad = kDefaultCollisionMargin_rad,
                               int threads = 1);
 
 enum class PlacementStatus { kOk, kInvalidRegion, kInvalidOptions, kNoFeasible };

@@ -54,6 +54,7 @@ PrecisionEvaluator::PrecisionEvaluator(const SceneDef& scene, const PrecisionMap
   table_step_m_.resize(nb);
   weight_table_.assign(nb, std::vector<double>(kTableSize + 1));
   half_table_.assign(nb, std::vector<double>(kTableSize + 1));
+  bias_table_.assign(nb, {});
   max_half_rad_.resize(nb);
   // per beacon: the weight 1 / variance and the half window at k * step, k = 0..N.
   for (size_t b = 0; b < nb; ++b) {
@@ -65,6 +66,14 @@ PrecisionEvaluator::PrecisionEvaluator(const SceneDef& scene, const PrecisionMap
       weight_table_[b][k] = 1.0 / ObservationVariance_rad2(model, static_cast<int>(b), d);
       half_table_[b][k] = HalfWindow_rad(scene.sensor, scene.beacons[b].power_w, d);
     }
+    // the bias the correction leaves (engine/pose.h), kept only when it is not 0 everywhere.
+    std::vector<double> bias(kTableSize + 1);
+    bool biased = false;
+    for (int k = 0; k <= kTableSize; ++k) {
+      bias[k] = RemainingBias_rad(model, static_cast<int>(b), std::min(k * table_step_m_[b], range * (1.0 - 1e-9)));
+      biased = biased || bias[k] != 0.0;
+    }
+    if (biased) bias_table_[b] = std::move(bias);
     max_half_rad_[b] = half_table_[b][0];
   }
   // per pair: the cosine of the widest gap at which their windows could merge.
@@ -87,6 +96,14 @@ double PrecisionEvaluator::Weight(int b, double distance_m, double* half_rad) co
   return w[k] + f * (w[k + 1] - w[k]);
 }
 
+double PrecisionEvaluator::Bias(int b, double distance_m) const {
+  const std::vector<double>& t = bias_table_[b];
+  if (t.empty()) return 0.0;
+  const double x = distance_m / table_step_m_[b];
+  const int k = std::min(static_cast<int>(x), kTableSize - 1);
+  return t[k] + (x - k) * (t[k + 1] - t[k]);
+}
+
 double PrecisionEvaluator::Variance_rad2(int b, double distance_m) const {
   if (!(distance_m < max_range_m_[b])) return INFINITY;
   double half;
@@ -94,7 +111,7 @@ double PrecisionEvaluator::Variance_rad2(int b, double distance_m) const {
 }
 
 uint8_t PrecisionEvaluator::Cell(const Eigen::Vector2d& p, const Eigen::Vector2d* beacons_m, double* semi_major_m,
-                                 double* heading_sigma_rad) const {
+                                 double* heading_sigma_rad, double* rms_m) const {
   const int nb = std::min(beacons(), kMaxCellBeacons);
   double dx[kMaxCellBeacons], dy[kMaxCellBeacons], dist[kMaxCellBeacons], w[kMaxCellBeacons], half[kMaxCellBeacons];
   bool use[kMaxCellBeacons];
@@ -121,8 +138,10 @@ uint8_t PrecisionEvaluator::Cell(const Eigen::Vector2d& p, const Eigen::Vector2d
     }
   }
   // information of (x, y, heading): per bearing w g g^T with g = (dy/d^2, -dx/d^2, -1).
+  // with the remaining biases b: J^T W b = (sum w b gx, sum w b gy, -sum w b).
   int usable = 0;
-  double sw = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, syy = 0.0;
+  bool biased = false;
+  double sw = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, syy = 0.0, rx = 0.0, ry = 0.0, rb = 0.0;
   for (int b = 0; b < nb; ++b) {
     if (!use[b] || !(w[b] > 0.0)) continue;
     ++usable;
@@ -134,21 +153,42 @@ uint8_t PrecisionEvaluator::Cell(const Eigen::Vector2d& p, const Eigen::Vector2d
     sxx += w[b] * gx * gx;
     sxy += w[b] * gx * gy;
     syy += w[b] * gy * gy;
+    const double bias = Bias(b, dist[b]);
+    if (bias == 0.0) continue;
+    biased = true;
+    rx += w[b] * bias * gx;
+    ry += w[b] * bias * gy;
+    rb += w[b] * bias;
   }
   *semi_major_m = NAN;
   *heading_sigma_rad = NAN;
+  if (rms_m) *rms_m = NAN;
   if (usable < 3) return flags | kCellTooFewBeacons;
   // position information with the heading marginalised: the Schur complement S.
   const double a = sxx - sx * sx / sw, c = syy - sy * sy / sw, bxy = sxy - sx * sy / sw;
   const double mean = 0.5 * (a + c), half_diff = std::hypot(0.5 * (a - c), bxy);
   const double lmin = mean - half_diff, lmax = mean + half_diff;
   if (!(lmin > 1e-12 * lmax)) return flags | kCellSingular;
-  const double semi = 1.0 / std::sqrt(lmin);
+  double semi = 1.0 / std::sqrt(lmin);
   if (!(semi <= options_.singular_sigma_m)) return flags | kCellSingular;
   // heading variance = det(M) / det(I) with det(I) = sw det(S), M the (x, y) block.
   const double det_m = sxx * syy - sxy * sxy, det_s = a * c - bxy * bxy;
+  double heading_var = std::max(0.0, det_m / (sw * det_s));
+  double trace = (a + c) / det_s;
+  if (biased) {
+    // the shift s = I^-1 J^T W b by blocks: position S^-1 (r_xy - sum w g rb / sw), then the
+    // heading; the covariance gains s s^T (engine/pose.h AddSystematic).
+    const double ux = rx - sx * rb / sw, uy = ry - sy * rb / sw;
+    const double px = (c * ux - bxy * uy) / det_s, py = (a * uy - bxy * ux) / det_s;
+    const double ph = (sx * px + sy * py - rb) / sw;
+    const double pxx = c / det_s + px * px, pyy = a / det_s + py * py, pxy = -bxy / det_s + px * py;
+    semi = std::sqrt(0.5 * (pxx + pyy) + std::hypot(0.5 * (pxx - pyy), pxy));
+    trace = pxx + pyy;
+    heading_var += ph * ph;
+  }
   *semi_major_m = semi;
-  *heading_sigma_rad = std::sqrt(std::max(0.0, det_m / (sw * det_s)));
+  *heading_sigma_rad = std::sqrt(heading_var);
+  if (rms_m) *rms_m = std::sqrt(trace);
   return flags;
 }
 
@@ -159,14 +199,16 @@ void PrecisionEvaluator::Compute(const Eigen::Vector2d* beacons_m, PrecisionMap*
   map->ny = ny_;
   const size_t cells = static_cast<size_t>(nx_) * static_cast<size_t>(ny_);
   map->values_mm.resize(cells);
+  map->rms_mm.resize(cells);
   map->heading_deg.resize(cells);
   map->flags.resize(cells);
   auto row = [&](size_t j, int) {
     for (int i = 0; i < nx_; ++i) {
       const size_t k = j * static_cast<size_t>(nx_) + static_cast<size_t>(i);
-      double semi, heading;
-      map->flags[k] = Cell(map->CellCentre(i, static_cast<int>(j)), beacons_m, &semi, &heading);
+      double semi, heading, rms;
+      map->flags[k] = Cell(map->CellCentre(i, static_cast<int>(j)), beacons_m, &semi, &heading, &rms);
       map->values_mm[k] = 1e3 * semi;
+      map->rms_mm[k] = 1e3 * rms;
       map->heading_deg[k] = RadToDeg(heading);
     }
   };
@@ -181,7 +223,7 @@ PrecisionSummary Summarise(const PrecisionMap& map, double threshold_m, std::vec
   s.cells = static_cast<int>(map.values_mm.size());
   s.threshold_mm = 1e3 * threshold_m;
   scratch->clear();
-  double sum = 0.0, hsum = 0.0;
+  double sum = 0.0, hsum = 0.0, rsum = 0.0;
   int under = 0;
   s.max_mm = s.heading_max_deg = 0.0;
   for (size_t k = 0; k < map.values_mm.size(); ++k) {
@@ -194,18 +236,20 @@ PrecisionSummary Summarise(const PrecisionMap& map, double threshold_m, std::vec
     ++s.valid_cells;
     sum += v;
     hsum += h;
+    rsum += k < map.rms_mm.size() ? map.rms_mm[k] : NAN;
     s.max_mm = std::max(s.max_mm, v);
     s.heading_max_deg = std::max(s.heading_max_deg, h);
     if (v <= s.threshold_mm) ++under;
     scratch->push_back(v);
   }
   if (s.valid_cells == 0) {
-    s.mean_mm = s.p95_mm = s.max_mm = NAN;
+    s.mean_mm = s.p95_mm = s.max_mm = s.rms_mean_mm = NAN;
     s.heading_mean_deg = s.heading_p95_deg = s.heading_max_deg = NAN;
     return s;
   }
   s.mean_mm = sum / s.valid_cells;
   s.heading_mean_deg = hsum / s.valid_cells;
+  s.rms_mean_mm = rsum / s.valid_cells;
   s.share_under_threshold = s.cells > 0 ? static_cast<double>(under) / s.cells : 0.0;
   // nearest-rank 95th percentile.
   const size_t rank = static_cast<size_t>(std::ceil(0.95 * static_cast<double>(scratch->size()))) - 1;

@@ -6,11 +6,14 @@
 // plus the decoder's separation timeout). The per-bearing variance is the scene's model
 // (engine/statistics.h BearingVariance_rad2: the code's bound p0 phi0^2 / 6 of eq. 22 or its
 // exact variance under the receiver, plus the natural noise), or the scene's fixed sigma
-// (positioning.bearing_sigma_deg).
+// (positioning.bearing_sigma_deg). The bias a bearing keeps after the scene's correction
+// (engine/pose.h RemainingBias_rad) enters as the systematic term s s^T of the pose shift it
+// makes (SystematicShift, AddSystematic): the same error `beams locate` reports.
 //
 // The map's scalar: the 1-sigma semi-major axis of the position error ellipse, in mm
-// (the heading being estimated too, i.e. the position block of the full 3x3 inverse); next
-// to it the 1-sigma heading error in degrees. Cells with fewer than 3 usable beacons or a
+// (the heading being estimated too, i.e. the position block of the full 3x3 inverse, plus
+// the systematic term); next to it the RMS position error sqrt(trace) of that block and the
+// 1-sigma heading error in degrees. Cells with fewer than 3 usable beacons or a
 // singular geometry (the robot on the circle through the beacons, or a semi-major axis
 // above PositioningDef::singular_sigma_m) are flagged and hold NaN, never a huge number.
 #pragma once
@@ -56,6 +59,7 @@ struct PrecisionSummary {
   double mean_mm = 0.0;      // over valid cells (NaN when none)
   double p95_mm = 0.0;       // 95th percentile over valid cells (nearest rank)
   double max_mm = 0.0;
+  double rms_mean_mm = 0.0;  // mean RMS position error over valid cells
   double threshold_mm = 0.0;
   double share_under_threshold = 0.0;  // valid cells <= threshold, over ALL cells
   double heading_mean_deg = 0.0;
@@ -71,6 +75,7 @@ struct PrecisionMap {
   int nx = 0;
   int ny = 0;
   std::vector<double> values_mm;         // 1-sigma semi-major axis (NaN when flagged)
+  std::vector<double> rms_mm;            // RMS position error, sqrt(trace) (NaN when flagged)
   std::vector<double> heading_deg;       // 1-sigma heading error (NaN when flagged)
   std::vector<uint8_t> flags;            // PrecisionCellFlag bits
   PrecisionSummary summary;
@@ -88,9 +93,10 @@ class PrecisionEvaluator {
   PrecisionEvaluator(const SceneDef& scene, const PrecisionMapOptions& options);
 
   // one cell at `p` with the beacons at `beacons_m` (as many as the scene has, same order):
-  // returns the flags and writes the semi-major axis (m) and heading sigma (rad).
+  // returns the flags and writes the semi-major axis (m), heading sigma (rad) and, when
+  // asked, the RMS position error sqrt(trace of the position covariance) (m).
   uint8_t Cell(const Eigen::Vector2d& p, const Eigen::Vector2d* beacons_m, double* semi_major_m,
-               double* heading_sigma_rad) const;
+               double* heading_sigma_rad, double* rms_m = nullptr) const;
   // the whole grid over the table into *map (buffers reused), summary included; the rows
   // spread over `pool` when given (the same numbers on any number of threads).
   void Compute(const Eigen::Vector2d* beacons_m, PrecisionMap* map, ThreadPool* pool = nullptr) const;
@@ -105,6 +111,8 @@ class PrecisionEvaluator {
  private:
   // interpolated weight 1 / variance and half window of beacon b in range.
   double Weight(int b, double distance_m, double* half_rad) const;
+  // interpolated remaining bias of beacon b in range (0 without a bias table).
+  double Bias(int b, double distance_m) const;
 
   PrecisionMapOptions options_;
   int nx_ = 0, ny_ = 0;
@@ -115,6 +123,7 @@ class PrecisionEvaluator {
   std::vector<double> table_step_m_;
   std::vector<std::vector<double>> weight_table_;   // per beacon: 1 / variance at k * step
   std::vector<std::vector<double>> half_table_;     // per beacon: half window at k * step
+  std::vector<std::vector<double>> bias_table_;     // per beacon: remaining bias at k * step (empty: none)
   mutable std::vector<double> scratch_;
 };
 

@@ -14,6 +14,7 @@
 #include "engine/motion_def.h"
 #include "engine/onboard/code.h"
 #include "engine/onboard/geometry.h"
+#include "engine/onboard/units.h"
 
 namespace beams {
 
@@ -159,6 +160,10 @@ inline constexpr NamedValue<PlacementObjective> kPlacementObjectiveNames[] = {
 inline const char* ToString(PlacementRegion region) { return NameOf(region, kPlacementRegionNames); }
 inline const char* ToString(PlacementObjective objective) { return NameOf(objective, kPlacementObjectiveNames); }
 
+// the bearing gap the optimiser keeps beyond the collision limit by default: about ten
+// sigmas of a window edge (docs/positioning.md "Placement optimiser").
+inline constexpr double kDefaultCollisionMargin_rad = DegToRad(1.0);
+
 // where beacons may go and what to minimise (the "placement" section, engine/placement.h).
 struct PlacementDef {
   PlacementRegion region = PlacementRegion::kBand;
@@ -169,7 +174,7 @@ struct PlacementDef {
   int beacons = 0;                            // 0: as many as the scene has
   PlacementObjective objective = PlacementObjective::kP95;
   double search_grid_m = 0.05;  // map cell while searching (the result is re-checked finely)
-  double collision_margin_rad = 0.0;  // bearing gap kept beyond the collision limit (noise room)
+  double collision_margin_rad = kDefaultCollisionMargin_rad;  // bearing gap kept beyond the collision limit (noise room)
 };
 
 // how the scene is drawn (the "render" section, workbench/render/ and docs/rendering.md):

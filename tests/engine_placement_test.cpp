@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/optics.h"
+#include "engine/sweep.h"
 #include "engine/onboard/units.h"
 
 namespace beams {
@@ -74,8 +76,9 @@ SceneDef CandidateScene() {
   return s;
 }
 
-// brute force over every n-subset of the candidates, scored on `grid_m`: the lowest
-// feasible objective and its placement.
+// brute force over every n-subset of the candidates, scored on `grid_m` with the default
+// collision margin (the optimiser's default too): the lowest feasible objective and its
+// placement.
 struct BruteForce {
   double objective_mm = INFINITY;
   std::vector<std::vector<Eigen::Vector2d>> best_m;  // every placement that reaches it
@@ -135,7 +138,7 @@ TEST(Placement, OptimiserFindsTheBruteForceOptimumOfEightCandidates) {
     EXPECT_TRUE(OneOf(r.best_m, brute.best_m)) << ToString(obj);
     EXPECT_NEAR(r.best.objective_mm, brute.objective_mm, 1e-9) << ToString(obj);
     EXPECT_GE(r.best.min_visible, 3);
-    EXPECT_GE(r.best.min_separation_margin_rad, 0.0);
+    EXPECT_GE(r.best.min_separation_margin_rad, o.collision_margin_rad);
     for (const Eigen::Vector2d& p : r.best_m) EXPECT_TRUE(InRegion(s, s.placement, p));
     // the optimum's own score, recomputed.
     EXPECT_DOUBLE_EQ(ScorePlacement(s, r.best_m, obj, 0.05).objective_mm, r.best.objective_mm);
@@ -192,6 +195,7 @@ TEST(Placement, CollisionMarginKeepsPairsApart) {
   o.objective = PlacementObjective::kP95;
   o.search_grid_m = 0.1;
   o.final_grid_m = 0.05;
+  o.collision_margin_rad = 0.0;
   const PlacementResult free = OptimizePlacement(s, o);
   ASSERT_EQ(free.status, PlacementStatus::kOk) << free.message;
   o.collision_margin_rad = DegToRad(1.0);
@@ -205,6 +209,69 @@ TEST(Placement, CollisionMarginKeepsPairsApart) {
   const PlacementScore tight = ScorePlacement(s, free.best_m, o.objective, 0.05, DegToRad(30.0));
   EXPECT_FALSE(tight.feasible);
   EXPECT_NE(tight.violation.find("collision margin"), std::string::npos) << tight.violation;
+}
+
+// the smallest (gap - half window a - half window b - separation timeout) of any beacon pair
+// in range over `points`, computed here from the geometry alone: the angle between the two
+// directions by acos, the half windows of engine/optics.h at each distance.
+double SmallestPairMargin_rad(const SceneDef& s, const std::vector<Eigen::Vector2d>& beacons_m,
+                              const std::vector<Eigen::Vector2d>& points) {
+  const double separation_rad = SeparationAngle_rad(s.sensor);
+  const double power_w = s.beacons.front().power_w;
+  double smallest = INFINITY;
+  for (const Eigen::Vector2d& p : points) {
+    for (size_t a = 0; a < beacons_m.size(); ++a) {
+      for (size_t b = a + 1; b < beacons_m.size(); ++b) {
+        const Eigen::Vector2d u = beacons_m[a] - p, v = beacons_m[b] - p;
+        const double ha = HalfWindow_rad(s.sensor, power_w, u.norm()), hb = HalfWindow_rad(s.sensor, power_w, v.norm());
+        if (!(ha > 0.0 && hb > 0.0)) continue;
+        const double gap = std::acos(std::clamp(u.dot(v) / (u.norm() * v.norm()), -1.0, 1.0));
+        smallest = std::min(smallest, gap - ha - hb - separation_rad);
+      }
+    }
+  }
+  return smallest;
+}
+
+// `beams optimize`'s default keeps 1 deg between every pair's windows: the p95 optimum of
+// the EUROBOT band (0.003 deg from the limit without a margin, docs/positioning.md), checked
+// by brute force on the points the optimiser's final check uses (cell centres of the final
+// grid, the border every mm) and on a grid of 10 mm shifted off them. Off the checked
+// points the margin may dip by what the geometry changes over half a cell: 0.05 deg here.
+TEST(Placement, DefaultCollisionMarginHoldsEverywhereByBruteForce) {
+  constexpr double kOffGridDip_rad = DegToRad(0.05);
+  const SceneDef s = DefaultScene();
+  PlacementOptions o;
+  o.objective = PlacementObjective::kP95;
+  o.search_grid_m = 0.1;
+  o.final_grid_m = 0.05;
+  EXPECT_DOUBLE_EQ(o.collision_margin_rad, DegToRad(1.0));
+  EXPECT_DOUBLE_EQ(s.placement.collision_margin_rad, DegToRad(1.0));
+  const PlacementResult r = OptimizePlacement(s, o);
+  ASSERT_EQ(r.status, PlacementStatus::kOk) << r.message;
+  ASSERT_TRUE(r.best.feasible) << r.best.violation;
+  const double w = s.table.width_m, h = s.table.height_m;
+  std::vector<Eigen::Vector2d> checked, shifted;
+  for (double y = 0.5 * o.final_grid_m; y < h; y += o.final_grid_m)
+    for (double x = 0.5 * o.final_grid_m; x < w; x += o.final_grid_m) checked.emplace_back(x, y);
+  for (int k = 0; k <= 3000; ++k) {
+    checked.emplace_back(w * k / 3000.0, 0.0);
+    checked.emplace_back(w * k / 3000.0, h);
+  }
+  for (int k = 0; k <= 2000; ++k) {
+    checked.emplace_back(0.0, h * k / 2000.0);
+    checked.emplace_back(w, h * k / 2000.0);
+  }
+  for (double y = 0.0033; y < h; y += 0.01)
+    for (double x = 0.0033; x < w; x += 0.01) shifted.emplace_back(x, y);
+  const double on_checked = SmallestPairMargin_rad(s, r.best_m, checked);
+  EXPECT_GE(on_checked, DegToRad(1.0));
+  EXPECT_NEAR(on_checked, r.best.min_separation_margin_rad, 1e-9);  // the margin the command prints
+  EXPECT_GE(SmallestPairMargin_rad(s, r.best_m, shifted), DegToRad(1.0) - kOffGridDip_rad);
+  // the scene's own placement is feasible with the margin (29.8 deg of room).
+  EXPECT_TRUE(r.original.feasible) << r.original.violation;
+  EXPECT_GT(SmallestPairMargin_rad(s, {s.beacons[0].pos_m, s.beacons[1].pos_m, s.beacons[2].pos_m}, checked),
+            DegToRad(29.0));
 }
 
 TEST(Placement, OptimiserIsDeterministicAndAddsTheBruteForceFourthBeacon) {

@@ -1,5 +1,6 @@
 // Precision map (engine/precision_map.h) against the 3x3 inverse of engine/pose.h, a
-// hand-computed symmetric geometry, and hand-made grids for the summary.
+// hand-computed symmetric geometry, hand-made grids for the summary, and the RMS error of
+// the real chain (`beams locate`).
 #include "engine/precision_map.h"
 
 #include <gtest/gtest.h>
@@ -7,6 +8,8 @@
 #include <cmath>
 
 #include "engine/pose.h"
+#include "engine/simulate.h"
+#include "engine/statistics.h"
 #include "engine/onboard/units.h"
 
 namespace beams {
@@ -37,6 +40,142 @@ TEST(PrecisionMap, CellsMatchTheFullInverse) {
     const ErrorEllipse e = EllipseFromCovariance(c.topLeftCorner<2, 2>(), pose.pos_m, 1.0);
     EXPECT_NEAR(m.values_mm[k], 1e3 * e.semi_major_m, kRelativeTolerance * m.values_mm[k]);
     EXPECT_NEAR(m.heading_deg[k], RadToDeg(std::sqrt(c(2, 2))), kRelativeTolerance * m.heading_deg[k]);
+  }
+}
+
+// with the bias kept (positioning.bias_correction "none") the cell is the full inverse plus
+// the systematic term of engine/pose.h (SystematicShift, AddSystematic); the RMS error is
+// the square root of the trace of the position block.
+TEST(PrecisionMap, CellsCarryTheSystematicTermOfTheRemainingBias) {
+  SceneDef s = DefaultScene();
+  s.positioning.bias_correction = BiasCorrection::kNone;
+  const PrecisionMap m = ComputePrecisionMap(s, PrecisionMapOptionsFrom(s));
+  const PrecisionMap corrected = ComputePrecisionMap(DefaultScene(), PrecisionMapOptionsFrom(DefaultScene()));
+  for (const auto& [i, j] : {std::pair{100, 70}, {3, 3}, {290, 190}, {150, 100}, {10, 190}}) {
+    const size_t k = static_cast<size_t>(j) * m.nx + i;
+    ASSERT_EQ(m.flags[k], kCellOk);
+    Pose2 pose;
+    pose.pos_m = m.CellCentre(i, j);
+    const std::vector<BearingObservation> obs = PredictedObservations(s, pose);
+    PoseEstimate e;
+    ASSERT_TRUE(PredictCovariance(pose, obs, &e.covariance));
+    e.pose = pose;
+    const double trace_without = e.covariance.topLeftCorner<2, 2>().trace();
+    std::vector<double> bias;
+    for (const BearingObservation& o : obs) bias.push_back(BearingBias_rad(s, o.beacon, (o.beacon_m - pose.pos_m).norm()));
+    const Eigen::Vector3d shift = SystematicShift(pose, obs, bias);
+    ASSERT_GT(shift.head<2>().norm(), 1e-5);  // the AGC's bias moves the fix by tenths of a mm or more
+    AddSystematic(shift, &e);
+    const double rms_m = std::sqrt(e.covariance.topLeftCorner<2, 2>().trace());
+    EXPECT_NEAR(m.rms_mm[k], 1e3 * rms_m, kRelativeTolerance * m.rms_mm[k]);
+    EXPECT_NEAR(m.values_mm[k], 1e3 * e.ellipse.semi_major_m, kRelativeTolerance * m.values_mm[k]);
+    EXPECT_NEAR(m.heading_deg[k], RadToDeg(e.heading_sigma_rad), kRelativeTolerance * m.heading_deg[k]);
+    // corrected: no systematic term, the plain inverse.
+    EXPECT_NEAR(corrected.rms_mm[k], 1e3 * std::sqrt(trace_without), kRelativeTolerance * corrected.rms_mm[k]);
+  }
+}
+
+// the position errors of the turns `beams locate` computes standing at `pose`: the real
+// chain (sweep, receiver, decoder) into LocateTurn, `turns` turns. `full`: the fixes that
+// used `bearings` bearings (none rejected by the gate).
+struct Located {
+  int fixes = 0;
+  int full = 0;
+  double rms_m = NAN;       // over every fix
+  double full_rms_m = NAN;  // over the full fixes
+};
+Located LocateStanding(SceneDef scene, const Pose2& pose, int turns, int bearings) {
+  scene.robots.resize(1);
+  scene.robots[0].pose = pose;
+  RobotRun run(scene, 0);
+  std::vector<TurnRecord> done;
+  double sum_m2 = 0.0, full_m2 = 0.0;
+  Located out;
+  auto add = [&](const TurnRecord& rec) {
+    const PoseEstimate e = LocateTurn(scene, rec, PoseOptionsFrom(scene));
+    if (!e.ok()) return;
+    ++out.fixes;
+    const double e2 = (e.pose.pos_m - pose.pos_m).squaredNorm();
+    sum_m2 += e2;
+    if (e.used != bearings) return;
+    ++out.full;
+    full_m2 += e2;
+  };
+  for (int t = 0; t < turns; ++t) {
+    run.Step(pose, &done);
+    for (const TurnRecord& rec : done) add(rec);
+    done.clear();
+  }
+  run.Finish(&done);
+  for (const TurnRecord& rec : done) add(rec);
+  if (out.fixes > 0) out.rms_m = std::sqrt(sum_m2 / out.fixes);
+  if (out.full > 0) out.full_rms_m = std::sqrt(full_m2 / out.full);
+  return out;
+}
+
+// what the map predicts is what `beams locate` measures: the map's RMS position error,
+// sqrt(trace) of the position covariance with the systematic term of the bias left, against
+// the RMS of the located position errors over 1500 turns, within 10 % (1500 turns move an
+// RMS by about 1/sqrt(2 * 1500) = 1.8 %), at five poses over scenes/eurobot.json and one in
+// a hall 3.1-5.5 m from its 4 beacons. With the default bias correction ("model") over every
+// fix; without ("none": the bias stays, the systematic term carries it) over the fixes that
+// kept every bearing: the bias takes some residuals near the outlier gate, and the rare turn
+// that loses a bearing to it is a gross error no covariance describes (docs/positioning.md
+// "Precision map"); those turns stay under 1 %.
+TEST(PrecisionMap, PredictsTheRmsErrorLocateMeasures) {
+  constexpr int kTurns = 1500;
+  constexpr double kTolerance = 0.10;
+  constexpr double kMostGated = 0.01;
+  const SceneLoadResult loaded = LoadScene(std::string(BEAMS_SOURCE_DIR) + "/scenes/eurobot.json");
+  ASSERT_TRUE(loaded.ok) << loaded.message;
+  SceneDef hall = loaded.scene;
+  hall.table = {8.0, 5.0};
+  hall.beacons.push_back(hall.beacons[0]);
+  hall.beacons[1].pos_m = {-0.062, 5.062};
+  hall.beacons[2].pos_m = {8.062, 2.5};
+  hall.beacons[3].pos_m = {4.0, 5.062};
+  hall.beacons[3].name = "B4";
+  hall.beacons[3].code_index = 4;
+  hall.beacons[3].code = FamilyCode(4, hall.sensor.code_family_size);
+  hall.beacons[3].drift_ppm = 46.0;
+  struct Case {
+    const SceneDef* scene;
+    double x_m, y_m, heading_deg;
+  };
+  const Case cases[] = {{&loaded.scene, 1.0, 0.7, 30.0}, {&loaded.scene, 0.4, 1.6, -60.0}, {&loaded.scene, 1.5, 1.0, 90.0},
+                        {&loaded.scene, 2.6, 0.3, 200.0}, {&loaded.scene, 2.7, 1.8, 120.0}, {&hall, 4.5, 2.0, 10.0}};
+  for (BiasCorrection correction : {BiasCorrection::kModel, BiasCorrection::kNone}) {
+    for (const Case& c : cases) {
+      SceneDef scene = *c.scene;
+      scene.positioning.bias_correction = correction;
+      Pose2 pose;
+      pose.pos_m = {c.x_m, c.y_m};
+      pose.heading_rad = DegToRad(c.heading_deg);
+      const PrecisionEvaluator eval(scene, PrecisionMapOptionsFrom(scene));
+      std::vector<Eigen::Vector2d> beacons;
+      double farthest_m = 0.0;
+      for (const BeaconDef& b : scene.beacons) {
+        beacons.push_back(b.pos_m);
+        farthest_m = std::max(farthest_m, (b.pos_m - pose.pos_m).norm());
+      }
+      double semi_m, heading_rad, predicted_m;
+      ASSERT_EQ(eval.Cell(pose.pos_m, beacons.data(), &semi_m, &heading_rad, &predicted_m), kCellOk);
+      const int bearings = static_cast<int>(PredictedObservations(scene, pose).size());
+      const Located l = LocateStanding(scene, pose, kTurns, bearings);
+      const bool model = correction == BiasCorrection::kModel;
+      const double measured_m = model ? l.rms_m : l.full_rms_m;
+      std::printf("%s (%.1f, %.1f, %.0f deg), %.1f m to the farthest beacon: predicted %.3f mm, measured %.3f mm "
+                  "(%d fixes, %d with all %d bearings: %.3f mm)\n",
+                  ToString(correction), c.x_m, c.y_m, c.heading_deg, farthest_m, 1e3 * predicted_m, 1e3 * l.rms_m, l.fixes,
+                  l.full, bearings, 1e3 * l.full_rms_m);
+      EXPECT_GE(l.fixes, kTurns * 95 / 100);
+      if (model) {
+        EXPECT_EQ(l.full, l.fixes);
+      }
+      EXPECT_GE(l.full, (1.0 - kMostGated) * l.fixes);
+      EXPECT_NEAR(measured_m / predicted_m, 1.0, kTolerance)
+          << ToString(correction) << " at (" << c.x_m << ", " << c.y_m << ", " << c.heading_deg << " deg)";
+    }
   }
 }
 

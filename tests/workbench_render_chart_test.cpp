@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
@@ -103,6 +104,64 @@ TEST(RenderChartPng, WritesThePngOfTheFrameAndNoTemporaryFile) {
     EXPECT_EQ(entry.path().string().find(".tmp-"), std::string::npos) << entry.path();
   EXPECT_FALSE(RenderChartPng(d, dir + "/no-such-folder/chart.png", 800, 500, &why));
   EXPECT_NE(why.find("no-such-folder"), std::string::npos) << why;
+}
+
+// a chart whose data reach every corner of the plot (as the study's curves do: a curve over
+// the whole x range, bound lines across it): the legend box sits outside the axes'
+// rectangle, and no sample of any curve or line falls inside it. The layout is the one
+// RenderChart used; the legend's grey frame is found in the image where the layout says.
+TEST(RenderChart, LegendCoversNoDataPoint) {
+  ChartDef d;
+  d.title = "Variance of Phi_b, ideal receiver";
+  d.x_label = "true angular window phi_W (deg)";
+  d.y_label = "var Phi_b (deg^2)";
+  ChartSeries wave, exact;
+  for (int k = 0; k <= 700; ++k) {
+    const double x = 1.0 + 0.01 * k;
+    wave.xs.push_back(x);
+    wave.ys.push_back(std::sin(3.0 * x) * std::sin(3.0 * x));
+    exact.xs.push_back(x);
+    exact.ys.push_back(1.0 - wave.ys.back());
+  }
+  wave.name = "Monte Carlo, ideal receiver";
+  exact.name = "exact phase average, ideal receiver";
+  exact.colour = {0.0, 0.6, 0.4};
+  exact.dashed = true;
+  d.series = {wave, exact};
+  d.hlines.push_back({"bound, ideal receiver: p0 phi0^2 / 6 (eq. 22)", 0.95});
+  d.hlines.push_back({"uncorrelated, ideal receiver (eq. 18)", 0.05, {0.9, 0.6, 0.0}});
+  d.caption = "code C5, 100 turns per window, seed 1";
+  RgbaImage img;
+  ChartLayout layout;
+  std::string why;
+  ASSERT_TRUE(RenderChart(d, 900, 560, &img, &why, &layout)) << why;
+  const ChartRect& box = layout.legend;
+  ASSERT_GT(box.x1 - box.x0, 50.0);
+  ASSERT_GT(box.y1 - box.y0, 4 * 10.0);  // four entries
+  EXPECT_GE(box.x0, 0.0);
+  EXPECT_GE(box.y0, 0.0);
+  EXPECT_LE(box.x1, 900.0);
+  // below the axes, not over them.
+  EXPECT_LT(box.y1, layout.axes.y0);
+  for (const ChartSeries& c : d.series)
+    for (size_t i = 0; i < c.xs.size(); ++i)
+      EXPECT_FALSE(box.Contains(layout.PixelX(c.xs[i]), layout.PixelY(c.ys[i]))) << c.name << " point " << i;
+  for (const ChartLine& l : d.hlines)
+    for (double x = layout.x_min; x <= layout.x_max; x += 0.001 * (layout.x_max - layout.x_min))
+      EXPECT_FALSE(box.Contains(layout.PixelX(x), layout.PixelY(l.value))) << l.name;
+  // the legend's frame (grey 160) along its top edge, rows counted from the top.
+  int best = 0;
+  for (int dy = -2; dy <= 2; ++dy) {
+    const int row = img.height - 1 - static_cast<int>(std::lround(box.y1)) + dy;
+    if (row < 0 || row >= img.height) continue;
+    int grey = 0;
+    for (int x = static_cast<int>(box.x0) + 2; x < static_cast<int>(box.x1) - 2; ++x) {
+      const uint8_t* p = img.at(x, row);
+      grey += std::abs(p[0] - 160) < 30 && std::abs(p[1] - 160) < 30 && std::abs(p[2] - 160) < 30 ? 1 : 0;
+    }
+    best = std::max(best, grey);
+  }
+  EXPECT_GT(best, 0.8 * (box.x1 - box.x0 - 4));
 }
 
 TEST(ChartDef, ValidateRefusesBadSeries) {

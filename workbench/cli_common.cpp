@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cmath>
 #include <cerrno>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -258,6 +259,22 @@ std::string TableHeadingDeg(double heading_rad) {
   double deg = RadToDeg(WrapTwoPi(heading_rad));
   if (deg >= 360.0 - 0.5 * std::pow(10.0, -kDegDecimals)) deg -= 360.0;
   return TableNum(deg, kDegDecimals);
+}
+
+double ParseNumber(const std::string& text, const std::string& what) {
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v))
+    throw InputError(what + ": expected a finite number, found \"" + text + "\"");
+  return v;
+}
+
+Eigen::Vector2d ParsePoint_m(const std::string& text, const std::string& what) {
+  const size_t comma = text.find(',');
+  if (comma == std::string::npos || text.find(',', comma + 1) != std::string::npos)
+    throw InputError(what + ": expected X,Y in metres, found \"" + text + "\"");
+  return {ParseNumber(text.substr(0, comma), what + " x"), ParseNumber(text.substr(comma + 1), what + " y")};
 }
 
 }  // namespace beams::cli

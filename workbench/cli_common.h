@@ -3,6 +3,7 @@
 // the same folder, renamed over the target only when complete; docs/design.md "Errors").
 #pragma once
 
+#include <Eigen/Core>
 #include <CLI/CLI.hpp>
 #include <fstream>
 #include <functional>
@@ -125,5 +126,10 @@ std::string TableNum(double v, int decimals);
 std::string CsvNum(double v);
 // a heading in [0, 360) deg with kDegDecimals (359.99999 shows as 0.0000, never 360.0000).
 std::string TableHeadingDeg(double heading_rad);
+
+// a finite number, the whole text; InputError "<what>: expected a finite number, found ..".
+double ParseNumber(const std::string& text, const std::string& what);
+// a point "X,Y" in metres; InputError naming `what` otherwise.
+Eigen::Vector2d ParsePoint_m(const std::string& text, const std::string& what);
 
 }  // namespace beams::cli

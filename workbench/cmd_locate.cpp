@@ -79,32 +79,33 @@ class LocatePrinter {
     const double* nominal_ellipse = LocateCoverage::kNominalEllipse;
     const double* nominal_heading = LocateCoverage::kNominalHeading;
     if (format_ == Format::kTable)
-      Append(fmt::format("{:<8} {:>7} {:>7} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>9}\n", "robot",
+      Append(fmt::format("{:<8} {:>7} {:>7} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>9} {:>9}\n", "robot",
                          "turns", "fixes", "ell1_meas", "ell1_nom", "ell2_meas", "ell2_nom", "head1_meas", "head1_nom",
-                         "head2_meas", "head2_nom", "mean_mm"));
+                         "head2_meas", "head2_nom", "mean_mm", "rms_mm"));
     if (format_ == Format::kCsv)
       Append("robot,turns,fixes,ellipse1_measured,ellipse1_nominal,ellipse2_measured,ellipse2_nominal,"
-             "heading1_measured,heading1_nominal,heading2_measured,heading2_nominal,mean_error_mm\n");
+             "heading1_measured,heading1_nominal,heading2_measured,heading2_nominal,mean_error_mm,rms_error_mm\n");
     for (size_t r = 0; r < stats.size(); ++r) {
       const LocateCoverage& c = stats[r];
       const bool has = c.fixes > 0;
       auto share = [&](int64_t n) { return has ? static_cast<double>(n) / static_cast<double>(c.fixes) : 0.0; };
       const std::string& robot = scene_.robots[r].name;
       const double mean_mm = has ? c.error_mm_sum / static_cast<double>(c.fixes) : 0.0;
+      const double rms_mm = has ? std::sqrt(c.error_mm2_sum / static_cast<double>(c.fixes)) : 0.0;
       if (format_ == Format::kJson) {
         Append(LocateSummaryJson(scene_, r, c) + "\n");
       } else if (format_ == Format::kCsv) {
-        Append(fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", robot, c.turns, c.fixes, Cell(has, share(c.ellipse[0])),
+        Append(fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", robot, c.turns, c.fixes, Cell(has, share(c.ellipse[0])),
                            Cell(true, nominal_ellipse[0]), Cell(has, share(c.ellipse[1])), Cell(true, nominal_ellipse[1]),
                            Cell(has, share(c.heading[0])), Cell(true, nominal_heading[0]), Cell(has, share(c.heading[1])),
-                           Cell(true, nominal_heading[1]), Cell(has, mean_mm)));
+                           Cell(true, nominal_heading[1]), Cell(has, mean_mm), Cell(has, rms_mm)));
       } else {
-        Append(fmt::format("{:<8} {:>7} {:>7} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>9}\n", robot,
+        Append(fmt::format("{:<8} {:>7} {:>7} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>9} {:>9}\n", robot,
                            c.turns, c.fixes, Cell(has, share(c.ellipse[0]), 3), Cell(true, nominal_ellipse[0], 3),
                            Cell(has, share(c.ellipse[1]), 3), Cell(true, nominal_ellipse[1], 3),
                            Cell(has, share(c.heading[0]), 3), Cell(true, nominal_heading[0], 3),
                            Cell(has, share(c.heading[1]), 3), Cell(true, nominal_heading[1], 3),
-                           Cell(has, mean_mm, kMmDecimals)));
+                           Cell(has, mean_mm, kMmDecimals), Cell(has, rms_mm, kMmDecimals)));
       }
     }
   }
@@ -180,7 +181,9 @@ std::string LocateSummaryJson(const SceneDef& scene, size_t robot, const LocateC
                        "\"nominal\":{}}}",
                        k ? "," : "", k + 1, share(c.ellipse[k]), FormatJson(LocateCoverage::kNominalEllipse[k]), k + 1,
                        share(c.heading[k]), FormatJson(LocateCoverage::kNominalHeading[k]));
-  out += fmt::format("}},\"mean_error_mm\":{}}}", has ? FormatJson(c.error_mm_sum / static_cast<double>(c.fixes)) : "null");
+  out += fmt::format("}},\"mean_error_mm\":{},\"rms_error_mm\":{}}}",
+                     has ? FormatJson(c.error_mm_sum / static_cast<double>(c.fixes)) : "null",
+                     has ? FormatJson(std::sqrt(c.error_mm2_sum / static_cast<double>(c.fixes))) : "null");
   return out;
 }
 

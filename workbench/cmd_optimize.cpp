@@ -104,9 +104,10 @@ int RunOptimize(const OptimizeOptions& opt) {
   std::string out;
   if (opt.format == Format::kJson) {
     out = fmt::format(
-        "{{\"scene\":\"{}\",\"objective\":\"{}\",\"beacons\":{},\"region\":\"{}\",\"scene_placement\":{},\"start\":{},"
-        "\"best\":{},\"improvement_percent\":{},\"evaluations\":{},\"seconds\":{}}}\n",
+        "{{\"scene\":\"{}\",\"objective\":\"{}\",\"beacons\":{},\"region\":\"{}\",\"collision_margin_deg\":{},"
+        "\"scene_placement\":{},\"start\":{},\"best\":{},\"improvement_percent\":{},\"evaluations\":{},\"seconds\":{}}}\n",
         scene.name, ToString(po.objective), r.best_m.size(), ToString(scene.placement.region),
+        N(RadToDeg(po.collision_margin_rad)),
         ScoreJson(r.original, &original), ScoreJson(r.start, &r.start_m), ScoreJson(r.best, &r.best_m), N(improvement),
         r.evaluations, N(r.seconds));
   } else {
@@ -119,6 +120,12 @@ int RunOptimize(const OptimizeOptions& opt) {
     if (r.start_m.size() != original.size()) out += ScoreRow("start", r.start);
     out += ScoreRow("optimum", r.best);
     out += fmt::format("improvement over the scene's placement: {} %\n", TableNum(improvement, kPercentDecimals));
+    out += fmt::format("collision margin: {} deg asked, {} deg kept by the optimum (the smallest gap beyond the "
+                       "collision limit, cell centres every {} mm and the border every mm)\n",
+                       TableNum(RadToDeg(po.collision_margin_rad), kDegDecimals),
+                       TableNum(RadToDeg(r.best.min_separation_margin_rad), kDegDecimals), FormatSignificant(1e3 * po.final_grid_m));
+    out += r.original.feasible ? std::string("the scene's placement is feasible\n")
+                               : "the scene's placement is not feasible: " + r.original.violation + "\n";
     for (size_t k = 0; k < r.best_m.size(); ++k)
       out += fmt::format("  B{}  x_m {:>9}  y_m {:>9}\n", k + 1, TableNum(r.best_m[k].x(), kMDecimals),
                          TableNum(r.best_m[k].y(), kMDecimals));
@@ -154,7 +161,7 @@ void RegisterOptimize(CLI::App& app) {
                cmd->add_option("--objective", opt->objective, "max, p95 or mean of the precision map (default: p95)");
                cmd->add_option("--collision-margin-deg", opt->collision_margin_deg,
                                "keep every beacon pair's bearing gap this far above the collision limit, anywhere on "
-                               "the table (default: the scene's placement.collision_margin_deg, 0)")
+                               "the table; 0 allowed (default: the scene's placement.collision_margin_deg, 1)")
                    ->check(CLI::Range(0.0, 10.0));
                cmd->add_option("-o,--output", opt->out_path, "write the optimised scene (JSON)");
                cmd->add_option("--render", opt->render_path,

@@ -312,29 +312,35 @@ int RunCurves(const CurvesOptions& opt) {
   const CodeTheory th = ComputeCodeTheory(code, sensor.bit_s, sensor.omega_rad_per_s());
   const double min_burst_s = !ideal && sensor.receiver.and_hypothesis ? sensor.receiver.min_burst_fraction * sensor.bit_s : 0.0;
 
-  // the CSV: one row per window, degrees.
+  // the CSV: one row per window, degrees. The exact columns are the phase averages in closed
+  // form (ExactPhaseAveragedMoments) under the receiver's AND hypothesis without the natural
+  // noise and the AGC; the model column is the positioning's var(Phi_b) (BearingVariance_rad2
+  // for this beacon: the exact code part over the noisy window plus the natural noise).
   const std::string stem = (fs::path(opt.out_dir) / fmt::format("study_{}_{}", code.name, opt.receiver)).string();
   std::string csv =
       "window_deg,power_mw,turns,accepted,rejected,mean_w_deg,bias_w_deg,var_w_deg2,mean_r_deg,var_r_deg2,mean_f_deg,"
-      "var_f_deg2,mean_b_deg,var_b_deg2,exact_var_b_deg2,exact_bias_w_deg,bound_var_b_deg2,uncorrelated_var_b_deg2\n";
-  std::vector<double> x, bias_w, var_b, exact_var_b, var_r, var_f, mean_b;
+      "var_f_deg2,mean_b_deg,var_b_deg2,exact_var_b_deg2,exact_bias_w_deg,model_var_b_deg2,bound_var_b_deg2,"
+      "uncorrelated_var_b_deg2\n";
+  std::vector<double> x, bias_w, var_b, exact_var_b, exact_bias_w, model_var_b, var_r, var_f, mean_b;
   auto deg = [](double rad) { return RadToDeg(rad); };
   auto deg2 = [](double rad2) { return RadToDeg(RadToDeg(rad2)); };
   for (const WindowStudy& w : r.windows) {
-    const WindowMoments m =
-        PhaseAveragedMoments(code, sensor.bit_s, sensor.omega_rad_per_s(), w.window_rad, min_burst_s, 200);
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", CsvNum(deg(w.window_rad)),
+    const WindowMoments m = ExactPhaseAveragedMoments(code, sensor.bit_s, sensor.omega_rad_per_s(), w.window_rad, min_burst_s);
+    const double model_rad2 = CodeVarianceB_rad2(sensor, code, w.window_rad) + NaturalVarianceB_rad2(sensor, w.window_rad);
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", CsvNum(deg(w.window_rad)),
                        CsvNum(w.power_w * 1e3), w.turns, w.accepted, w.rejected, CsvNum(deg(w.window_rad + w.w.mean)),
                        CsvNum(deg(w.w.mean)), CsvNum(deg2(w.w.variance())), CsvNum(deg(w.r.mean)),
                        CsvNum(deg2(w.r.variance())), CsvNum(deg(w.f.mean)), CsvNum(deg2(w.f.variance())),
                        CsvNum(deg(w.b.mean)), CsvNum(deg2(w.b.variance())), CsvNum(deg2(m.var_b_rad2)),
-                       CsvNum(deg(m.mean_w_rad)), th.valid ? CsvNum(deg2(th.var_b_max_rad2)) : "",
+                       CsvNum(deg(m.mean_w_rad)), CsvNum(deg2(model_rad2)), th.valid ? CsvNum(deg2(th.var_b_max_rad2)) : "",
                        th.valid ? CsvNum(deg2(th.var_b_uncorrelated_rad2)) : "");
     if (w.accepted < 2) continue;
     x.push_back(deg(w.window_rad));
     bias_w.push_back(deg(w.w.mean));
     var_b.push_back(deg2(w.b.variance()));
     exact_var_b.push_back(deg2(m.var_b_rad2));
+    exact_bias_w.push_back(deg(m.mean_w_rad));
+    model_var_b.push_back(deg2(model_rad2));
     var_r.push_back(deg2(w.r.variance()));
     var_f.push_back(deg2(w.f.variance()));
     mean_b.push_back(deg(w.b.mean));
@@ -343,9 +349,14 @@ int RunCurves(const CurvesOptions& opt) {
   std::fprintf(stderr, "beams study curves: wrote %s.csv\n", stem.c_str());
   if (x.empty()) throw RuntimeFailure("no window was accepted by the decoder: no curve to draw");
 
-  const std::string rx = ideal ? "ideal receiver" : "experiment-like receiver (natural noise, AND hypothesis, AGC)";
+  // the receiver, named as the hypotheses it makes (section VII-C ideal; VII-E AND).
+  const bool and_receiver = !ideal && sensor.receiver.and_hypothesis;
+  const std::string rx = ideal ? "ideal receiver" : and_receiver ? "AND receiver" : "experiment-like receiver";
+  const std::string rx_long =
+      ideal ? "ideal receiver (code OFF periods only)"
+            : fmt::format("{} ({}natural noise, AGC)", rx, and_receiver ? "bursts under min_burst_fraction lost, " : "");
   const std::string caption = fmt::format("code {} = {}, {}, {} turns per window, seed {}", code.name,
-                                          BitString(code), rx, opt.common.turns, opt.common.seed);
+                                          BitString(code), rx_long, opt.common.turns, opt.common.seed);
   const std::string window_label = "true angular window phi_W (deg)";
   render::ChartDef base;
   base.x_label = window_label;
@@ -353,30 +364,33 @@ int RunCurves(const CurvesOptions& opt) {
 
   // Figure 14 top plots mean Phi_w itself; its bias (tenths of a bit) is only visible as a difference.
   render::ChartDef fig14 = base;
-  fig14.title = "Bias of the measured window, mean Phi_w - phi_W (Figure 14 top)";
+  fig14.title = "Bias of the measured window, mean Phi_w - phi_W, " + rx + " (Figure 14 top)";
   fig14.y_label = "mean Phi_w - phi_W (deg)";
-  fig14.series.push_back(Series("beams: mean Phi_w - phi_W", x, bias_w, 0));
+  fig14.series.push_back(Series("Monte Carlo, " + rx, x, bias_w, 0));
+  fig14.series.push_back(Series(ideal ? "exact phase average, ideal receiver" : "exact phase average, " + rx + ", no noise or AGC",
+                                x, exact_bias_w, 2, true));
   if (th.valid) {
     render::ChartLine line;
-    line.name = "theory: -p0 phi0 (eq. 24)";
+    line.name = "theory, ideal receiver: -p0 phi0 (eq. 24)";
     line.value = deg(th.bias_w_rad);
     fig14.hlines.push_back(line);
   }
   WriteChart(fig14, stem + "_mean_w.png", opt);
 
   render::ChartDef fig17 = base;
-  fig17.title = ideal ? "Variance of Phi_b (Figure 14 bottom)" : "Variance of Phi_b (Figure 17)";
+  fig17.title = "Variance of Phi_b, " + rx + (ideal ? " (Figure 14 bottom)" : " (Figure 17)");
   fig17.y_label = "var Phi_b (deg^2)";
-  fig17.series.push_back(Series("beams: var Phi_b", x, var_b, 0));
-  fig17.series.push_back(Series(ideal ? "exact phase average (AND receiver)" : "exact phase average, no natural noise", x,
-                                exact_var_b, 2, true));
+  fig17.series.push_back(Series("Monte Carlo, " + rx, x, var_b, 0));
+  fig17.series.push_back(Series(ideal ? "exact phase average, ideal receiver" : "exact phase average, " + rx + ", no noise or AGC",
+                                x, exact_var_b, 2, true));
+  if (!ideal) fig17.series.push_back(Series("positioning model (exact code part + natural noise)", x, model_var_b, 3, true));
   if (th.valid && th.var_b_max_rad2 > 0.0) {
     render::ChartLine bound;
-    bound.name = "bound p0 phi0^2 / 6 (eq. 22)";
+    bound.name = "bound, ideal receiver: p0 phi0^2 / 6 (eq. 22)";
     bound.value = deg2(th.var_b_max_rad2);
     fig17.hlines.push_back(bound);
     render::ChartLine unc;
-    unc.name = "uncorrelated (eq. 18)";
+    unc.name = "uncorrelated, ideal receiver (eq. 18)";
     unc.value = deg2(th.var_b_uncorrelated_rad2);
     unc.colour = render::PaletteColour(4);
     fig17.hlines.push_back(unc);
@@ -384,24 +398,24 @@ int RunCurves(const CurvesOptions& opt) {
   WriteChart(fig17, stem + "_var_b.png", opt);
 
   render::ChartDef fig16 = base;
-  fig16.title = "Variance of Phi_r and Phi_f (Figure 16)";
+  fig16.title = "Variance of Phi_r and Phi_f, " + rx + " (Figure 16)";
   fig16.y_label = "variance (deg^2)";
-  fig16.series.push_back(Series("beams: var Phi_r", x, var_r, 0));
-  fig16.series.push_back(Series("beams: var Phi_f", x, var_f, 1));
+  fig16.series.push_back(Series("Monte Carlo var Phi_r, " + rx, x, var_r, 0));
+  fig16.series.push_back(Series("Monte Carlo var Phi_f, " + rx, x, var_f, 1));
   if (th.valid && th.var_r_rad2 > 0.0) {
     render::ChartLine line;
-    line.name = "theory var Phi_r = var Phi_f (eqs. 12, 15)";
+    line.name = "theory, ideal receiver: var Phi_r = var Phi_f (eqs. 12, 15)";
     line.value = deg2(th.var_r_rad2);
     fig16.hlines.push_back(line);
   }
   WriteChart(fig16, stem + "_var_rf.png", opt);
 
   render::ChartDef fig18 = base;
-  fig18.title = "Mean of Phi_b - phi_B (Figure 18)";
+  fig18.title = "Mean of Phi_b - phi_B, " + rx + " (Figure 18)";
   fig18.y_label = "bias of Phi_b (deg)";
-  fig18.series.push_back(Series("beams: mean Phi_b - phi_B", x, mean_b, 0));
+  fig18.series.push_back(Series("Monte Carlo, " + rx, x, mean_b, 0));
   render::ChartLine zero;
-  zero.name = "theory: unbiased (eq. 16)";
+  zero.name = "theory, ideal receiver: unbiased (eq. 16)";
   zero.value = 0.0;
   fig18.hlines.push_back(zero);
   WriteChart(fig18, stem + "_mean_b.png", opt);

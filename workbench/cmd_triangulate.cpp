@@ -40,22 +40,8 @@ struct TriangulateOptions {
   Format format = Format::kTable;
 };
 
-// a finite number, the whole text.
-double ParseNumber(const std::string& text, const std::string& what) {
-  errno = 0;
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v))
-    throw InputError(what + ": expected a finite number, found \"" + text + "\"");
-  return v;
-}
-
 Eigen::Vector2d ParseBeacon(const std::string& text, size_t index) {
-  const std::string what = "--beacon #" + std::to_string(index + 1);
-  const size_t comma = text.find(',');
-  if (comma == std::string::npos || text.find(',', comma + 1) != std::string::npos)
-    throw InputError(what + ": expected X,Y in metres, found \"" + text + "\"");
-  return {ParseNumber(text.substr(0, comma), what + " x"), ParseNumber(text.substr(comma + 1), what + " y")};
+  return ParsePoint_m(text, "--beacon #" + std::to_string(index + 1));
 }
 
 // the beacons of --beacon or --scene (none: every set must carry its own).

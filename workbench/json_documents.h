@@ -34,6 +34,7 @@ struct LocateCoverage {
   int64_t ellipse[2] = {0, 0};  // k = 1, 2
   int64_t heading[2] = {0, 0};
   double error_mm_sum = 0.0;
+  double error_mm2_sum = 0.0;  // squared position errors: the RMS error `beams map` predicts
 
   void Add(const PoseEstimate& e, const Pose2& truth) {
     ++turns;
@@ -41,6 +42,7 @@ struct LocateCoverage {
     ++fixes;
     const Eigen::Vector2d err = e.pose.pos_m - truth.pos_m;
     error_mm_sum += 1e3 * err.norm();
+    error_mm2_sum += 1e6 * err.squaredNorm();
     const double m2 = err.dot(e.covariance.topLeftCorner<2, 2>().inverse() * err);
     const double h = std::abs(WrapPi(e.pose.heading_rad - truth.heading_rad)) / e.heading_sigma_rad;
     for (int k = 1; k <= 2; ++k) {

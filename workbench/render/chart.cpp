@@ -5,6 +5,7 @@
 #include <vtkChartLegend.h>
 #include <vtkChartXY.h>
 #include <vtkContextScene.h>
+#include <vtkContext2D.h>
 #include <vtkContextActor.h>
 #include <vtkDoubleArray.h>
 #include <vtkGenericOpenGLRenderWindow.h>
@@ -120,7 +121,13 @@ bool ChartDef::Validate(std::string* why) const {
   return true;
 }
 
-bool RenderChart(const ChartDef& def, int width, int height, RgbaImage* image, std::string* why) {
+double ChartLayout::PixelY(double y) const {
+  const double f = log_y ? (std::log10(y) - std::log10(y_min)) / (std::log10(y_max) - std::log10(y_min))
+                         : (y - y_min) / (y_max - y_min);
+  return axes.y0 + f * (axes.y1 - axes.y0);
+}
+
+bool RenderChart(const ChartDef& def, int width, int height, RgbaImage* image, std::string* why, ChartLayout* layout) {
   if (!def.Validate(why)) return false;
   OffscreenWindow off;
   if (!off.Init(width, height, why)) return false;
@@ -148,8 +155,18 @@ bool RenderChart(const ChartDef& def, int width, int height, RgbaImage* image, s
   SetFont(chart->GetTitleProperties(), kChartTitlePx, kInk, true);
   StyleAxis(chart->GetAxis(vtkAxis::BOTTOM), def.x_label, xr, false);
   StyleAxis(chart->GetAxis(vtkAxis::LEFT), def.y_label, yr, def.log_y);
-  chart->SetShowLegend(def.legend);
+  bool entries = false;
+  for (const ChartSeries& c : def.series) entries = entries || !c.name.empty();
+  for (const auto* lines : {&def.hlines, &def.vlines})
+    for (const ChartLine& l : *lines) entries = entries || !l.name.empty();
+  const bool show_legend = def.legend && entries;
+  chart->SetShowLegend(show_legend);
   vtkChartLegend* legend = chart->GetLegend();
+  // under the x axis, centred, outside the plot area: the chart reserves its height.
+  legend->SetInline(false);
+  legend->SetHorizontalAlignment(vtkChartLegend::CENTER);
+  legend->SetVerticalAlignment(vtkChartLegend::BOTTOM);
+  legend->SetDragEnabled(false);
   SetFont(legend->GetLabelProperties(), kChartLegendPx, kInk, false);
   legend->GetBrush()->SetColor(255, 255, 255, 235);
   legend->GetPen()->SetColor(160, 160, 160, 255);
@@ -186,7 +203,24 @@ bool RenderChart(const ChartDef& def, int width, int height, RgbaImage* image, s
   chart->SetAutoSize(false);
   chart->SetSize(vtkRectf(0.0f, bottom, static_cast<float>(width - kChartRightMarginPx),
                           static_cast<float>(height) - bottom - 6.0f));
-  return off.Render(image, why);
+  if (!off.Render(image, why)) return false;
+  if (layout) {
+    layout->axes = {static_cast<double>(chart->GetPoint1()[0]), static_cast<double>(chart->GetPoint1()[1]),
+                    static_cast<double>(chart->GetPoint2()[0]), static_cast<double>(chart->GetPoint2()[1])};
+    layout->legend = {};
+    vtkContext2D* painter = context->GetScene()->GetLastPainter();
+    if (show_legend && painter) {
+      // the box in frame pixels (the rectangle is absolute, anchored at the legend's point).
+      const vtkRectf r = legend->GetBoundingRect(painter);
+      layout->legend = {r.GetX(), r.GetY(), r.GetX() + r.GetWidth(), r.GetY() + r.GetHeight()};
+    }
+    layout->x_min = xr.min;
+    layout->x_max = xr.max;
+    layout->y_min = yr.min;
+    layout->y_max = yr.max;
+    layout->log_y = def.log_y;
+  }
+  return true;
 }
 
 bool RenderChartPng(const ChartDef& chart, const std::string& path, int width, int height, std::string* why) {

@@ -60,9 +60,30 @@ struct ChartDef {
   bool Validate(std::string* why) const;
 };
 
+// a rectangle in frame pixels, x right and y up from the lower-left corner (VTK's frame).
+struct ChartRect {
+  double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
+  bool Contains(double x, double y) const { return x >= x0 && x <= x1 && y >= y0 && y <= y1; }
+};
+
+// where RenderChart put the axes and the legend: the legend sits under the x axis, outside
+// the axes' rectangle, so it never covers a curve.
+struct ChartLayout {
+  ChartRect axes;      // the plot area: x_min..x_max by y_min..y_max
+  ChartRect legend;    // the legend box (all 0 without a legend)
+  double x_min = 0.0, x_max = 1.0, y_min = 0.0, y_max = 1.0;  // the axes' ranges
+  bool log_y = false;
+
+  // the pixel of a data point.
+  double PixelX(double x) const { return axes.x0 + (x - x_min) / (x_max - x_min) * (axes.x1 - axes.x0); }
+  double PixelY(double y) const;
+};
+
 // render the chart into an RGBA frame of width x height pixels (deterministic: no
-// multisampling, fixed fonts). False and *why on failure (invalid def, no GL context).
-bool RenderChart(const ChartDef& chart, int width, int height, RgbaImage* image, std::string* why);
+// multisampling, fixed fonts), and its layout when asked. False and *why on failure
+// (invalid def, no GL context).
+bool RenderChart(const ChartDef& chart, int width, int height, RgbaImage* image, std::string* why,
+                 ChartLayout* layout = nullptr);
 
 // RenderChart + WritePng (atomic: a temporary file renamed over `path`).
 bool RenderChartPng(const ChartDef& chart, const std::string& path, int width, int height, std::string* why);
