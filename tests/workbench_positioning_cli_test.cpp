@@ -240,10 +240,9 @@ TEST(PositioningCli, TriangulateBatchBadLines) {
   EXPECT_EQ(RunBeams(Triangulate({"--input", lone, "--bearing", "1"})).exit_code, 2);
 }
 
-// the 1-sigma semi-major axis (mm) at p of three bearings of sigma_rad to the beacons b,
-// heading unknown: the position block of sigma^2 (H^T H)^-1, H the bearings' Jacobian in
-// (x, y, heading), by cofactors; the larger eigenvalue of the 2x2 block.
-double SemiMajorMm(const std::vector<std::array<double, 2>>& b, double x, double y, double sigma_rad) {
+// the position block of sigma^2 (H^T H)^-1 at p for bearings of sigma_rad to the beacons b,
+// heading unknown, H the bearings' Jacobian in (x, y, heading), by cofactors (m^2).
+std::array<double, 3> PositionCovariance(const std::vector<std::array<double, 2>>& b, double x, double y, double sigma_rad) {
   double a[3][3] = {};
   for (const auto& q : b) {
     const double dx = q[0] - x, dy = q[1] - y, d2 = dx * dx + dy * dy;
@@ -253,11 +252,22 @@ double SemiMajorMm(const std::vector<std::array<double, 2>>& b, double x, double
   }
   const double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
                      a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
-  const double cxx = (a[1][1] * a[2][2] - a[1][2] * a[2][1]) / det;
-  const double cyy = (a[0][0] * a[2][2] - a[0][2] * a[2][0]) / det;
-  const double cxy = -(a[1][0] * a[2][2] - a[1][2] * a[2][0]) / det;
+  const double s2 = sigma_rad * sigma_rad;
+  return {s2 * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) / det, s2 * (a[0][0] * a[2][2] - a[0][2] * a[2][0]) / det,
+          -s2 * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) / det};
+}
+
+// the 1-sigma semi-major axis (mm): the larger eigenvalue of the position block.
+double SemiMajorMm(const std::vector<std::array<double, 2>>& b, double x, double y, double sigma_rad) {
+  const auto [cxx, cyy, cxy] = PositionCovariance(b, x, y, sigma_rad);
   const double mid = 0.5 * (cxx + cyy), half = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
-  return 1e3 * sigma_rad * std::sqrt(mid + half);
+  return 1e3 * std::sqrt(mid + half);
+}
+
+// the RMS position error (mm): the square root of the block's trace.
+double RmsMm(const std::vector<std::array<double, 2>>& b, double x, double y, double sigma_rad) {
+  const auto [cxx, cyy, cxy] = PositionCovariance(b, x, y, sigma_rad);
+  return 1e3 * std::sqrt(cxx + cyy);
 }
 
 TEST(PositioningCli, MapCellsMatchTheClosedFormAndTheSummaryTheGrid) {
@@ -270,7 +280,7 @@ TEST(PositioningCli, MapCellsMatchTheClosedFormAndTheSummaryTheGrid) {
   EXPECT_EQ(j["summary"]["cells"], 60 * 40);
   const std::vector<std::string> lines = Lines(ReadText(csv));
   ASSERT_EQ(lines.size(), 1u + 60u * 40u);
-  EXPECT_EQ(lines[0], "i,j,x_m,y_m,semi_major_mm,heading_sigma_deg,flags");
+  EXPECT_EQ(lines[0], "i,j,x_m,y_m,semi_major_mm,rms_mm,heading_sigma_deg,flags");
   EXPECT_EQ(lines[1].rfind("0,0,0.025,0.025,", 0), 0u) << lines[1];
   // every unflagged cell against the closed form; the summary recomputed from the grid.
   const std::vector<std::array<double, 2>> beacons = {{-0.062, -0.062}, {-0.062, 2.062}, {3.062, 1.0}};
@@ -280,11 +290,12 @@ TEST(PositioningCli, MapCellsMatchTheClosedFormAndTheSummaryTheGrid) {
   int checked = 0;
   for (size_t k = 1; k < lines.size(); ++k) {
     std::istringstream row(lines[k]);
-    std::string f[7];
+    std::string f[8];
     for (std::string& cell : f) std::getline(row, cell, ',');
-    if (std::stoi(f[6]) & 3) continue;  // too few beacons or singular: NaN
-    const double v = std::stod(f[4]);
+    if (std::stoi(f[7]) & 3) continue;  // too few beacons or singular: NaN
+    const double v = std::stod(f[4]), rms = std::stod(f[5]);
     EXPECT_NEAR(v, SemiMajorMm(beacons, std::stod(f[2]), std::stod(f[3]), sigma_rad), 1e-9 * v) << lines[k];
+    EXPECT_NEAR(rms, RmsMm(beacons, std::stod(f[2]), std::stod(f[3]), sigma_rad), 1e-9 * rms) << lines[k];
     values.push_back(v);
     sum += v;
     ++checked;
@@ -296,6 +307,30 @@ TEST(PositioningCli, MapCellsMatchTheClosedFormAndTheSummaryTheGrid) {
   // nearest rank.
   EXPECT_EQ(j["p95_mm"].get<double>(), values[static_cast<size_t>(std::ceil(0.95 * checked)) - 1]);
   std::filesystem::remove_all(dir);
+}
+
+// --at predicts at the point itself (not a cell centre): the closed form there.
+TEST(PositioningCli, MapAtAPointIsTheClosedFormThere) {
+  const CliResult r = RunBeams({"map", SourcePath("scenes/eurobot.json"), "--grid-mm", "50", "--sigma-deg", "0.1", "--at",
+                                "1.0,0.7", "--at", "2.345,1.5", "--format", "json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["at"].size(), 2u);
+  const std::vector<std::array<double, 2>> beacons = {{-0.062, -0.062}, {-0.062, 2.062}, {3.062, 1.0}};
+  const double sigma_rad = 0.1 * M_PI / 180.0;
+  for (const nlohmann::json& p : j["at"]) {
+    const double x = p["x_m"].get<double>(), y = p["y_m"].get<double>();
+    EXPECT_EQ(p["flags"], 0);
+    EXPECT_NEAR(p["semi_major_mm"].get<double>(), SemiMajorMm(beacons, x, y, sigma_rad), 1e-9);
+    EXPECT_NEAR(p["rms_mm"].get<double>(), RmsMm(beacons, x, y, sigma_rad), 1e-9);
+  }
+  EXPECT_DOUBLE_EQ(j["at"][1]["x_m"].get<double>(), 2.345);
+  const CliResult table = RunBeams({"map", SourcePath("scenes/eurobot.json"), "--grid-mm", "50", "--at", "1.0,0.7"});
+  ASSERT_EQ(table.exit_code, 0) << table.err;
+  EXPECT_NE(table.out.find("rms_mm"), std::string::npos) << table.out;
+  const CliResult bad = RunBeams({"map", SourcePath("scenes/eurobot.json"), "--at", "1.0;0.7"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--at #1: expected X,Y in metres, found \"1.0;0.7\""), std::string::npos) << bad.err;
 }
 
 TEST(PositioningCli, MapBadInputLeavesNoFile) {
@@ -416,6 +451,33 @@ TEST(PositioningCli, OptimizeFindsTheBruteForceOptimumOfSixCandidates) {
   const CliResult map = RunBeams({"map", out, "--format", "json"});
   ASSERT_EQ(map.exit_code, 0) << map.err;
   EXPECT_NEAR(nlohmann::json::parse(map.out)["max_mm"].get<double>(), best_mm, 1e-9 * best_mm);
+  std::filesystem::remove_all(dir);
+}
+
+// the default collision margin (1 deg) is kept and printed, with the original placement's
+// feasibility; 0 is allowed, a negative margin refused.
+TEST(PositioningCli, OptimizeKeepsAndPrintsTheCollisionMargin) {
+  const std::string eurobot = SourcePath("scenes/eurobot.json");
+  const CliResult r = RunBeams({"optimize", eurobot, "--format", "json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_DOUBLE_EQ(j["collision_margin_deg"].get<double>(), 1.0);
+  EXPECT_TRUE(j["best"]["feasible"].get<bool>());
+  EXPECT_GE(j["best"]["min_separation_margin_deg"].get<double>(), 1.0);
+  EXPECT_TRUE(j["scene_placement"]["feasible"].get<bool>());
+  const CliResult table = RunBeams({"optimize", eurobot, "--collision-margin-deg", "0"});
+  ASSERT_EQ(table.exit_code, 0) << table.err;
+  EXPECT_NE(table.out.find("collision margin: 0.0000 deg asked, "), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("the scene's placement is feasible"), std::string::npos) << table.out;
+  // two beacons side by side on the bottom band: their windows merge on the table.
+  const std::string dir = ScratchDir("pos-opt-margin");
+  const std::string clash = dir + "/clash.json";
+  std::ofstream(clash) << R"({"beacons": [{"x_m": 2.6, "y_m": -0.062}, {"x_m": 2.8, "y_m": -0.062}, {"x_m": 1.5, "y_m": 2.062}]})";
+  const CliResult bad_start = RunBeams({"optimize", clash});
+  ASSERT_EQ(bad_start.exit_code, 0) << bad_start.err;
+  EXPECT_NE(bad_start.out.find("the scene's placement is not feasible: two beacons' windows merge"), std::string::npos)
+      << bad_start.out;
+  EXPECT_EQ(RunBeams({"optimize", eurobot, "--collision-margin-deg", "-1"}).exit_code, 2);
   std::filesystem::remove_all(dir);
 }
 

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "tests/cli_runner.h"
 
@@ -60,6 +62,50 @@ TEST(StudyCli, CurvesWriteCsvAndPngs) {
   EXPECT_EQ(csv[0].rfind("window_deg,", 0), 0u);
   for (const char* png : {"_mean_w.png", "_var_b.png", "_var_rf.png", "_mean_b.png"})
     EXPECT_TRUE(std::filesystem::file_size(dir + "/study_C5_ideal" + png) > 1000) << png;
+  std::filesystem::remove_all(dir);
+}
+
+// the named column of a CSV row.
+double Column(const std::string& header, const std::string& row, const std::string& name) {
+  std::istringstream h(header), r(row);
+  std::string key, value;
+  while (std::getline(h, key, ',') && std::getline(r, value, ','))
+    if (key == name) return value.empty() ? NAN : std::stod(value);
+  ADD_FAILURE() << "no column " << name;
+  return NAN;
+}
+
+// the exact columns are the closed forms, to rounding: C5 (p0 = 1/6, phi0 one bit) under the
+// ideal receiver has mean Phi_w - phi_W = -p0 phi0 at every window (eq. 24), and var Phi_b
+// equal to the bound p0 phi0^2 / 6 at 13 and 15 bits (an error on Phi_r excludes one on
+// Phi_f) and phi0^2 / 72 at 12 bits (both edges at the same place of an OFF bit: by hand).
+TEST(StudyCli, CurvesExactColumnsAreTheClosedForms) {
+  constexpr double kRounding = 1e-9;
+  const std::string dir = ScratchDir("study-exact");
+  auto text = [](double v) {
+    std::ostringstream out;
+    out.precision(17);
+    out << v;
+    return out.str();
+  };
+  auto run = [&](double from_deg, double to_deg, double step_deg) {
+    const testing::CliResult r = RunBeams({"study", "curves", "--code", "C5", "--from", text(from_deg), "--to",
+                                           text(to_deg), "--step", text(step_deg), "--turns", "2", "-o", dir});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return Lines(testing::ReadText(dir + "/study_C5_ideal.csv"));
+  };
+  std::vector<std::string> csv = run(1.0, 8.0, 0.37);
+  ASSERT_GT(csv.size(), 10u);
+  const double bound_deg2 = Column(csv[0], csv[1], "bound_var_b_deg2");
+  const double phi0_deg = std::sqrt(36.0 * bound_deg2);  // p0 phi0^2 / 6 with p0 = 1/6
+  for (size_t k = 1; k < csv.size(); ++k)
+    EXPECT_NEAR(Column(csv[0], csv[k], "exact_bias_w_deg"), -phi0_deg / 6.0, kRounding * phi0_deg) << csv[k];
+  // windows of 12, 13, 14 and 15 bits.
+  csv = run(12.0 * phi0_deg, 15.0 * phi0_deg, phi0_deg);
+  ASSERT_EQ(csv.size(), 5u);
+  EXPECT_NEAR(Column(csv[0], csv[1], "exact_var_b_deg2"), phi0_deg * phi0_deg / 72.0, kRounding * bound_deg2);
+  EXPECT_NEAR(Column(csv[0], csv[2], "exact_var_b_deg2"), bound_deg2, kRounding * bound_deg2);
+  EXPECT_NEAR(Column(csv[0], csv[4], "exact_var_b_deg2"), bound_deg2, kRounding * bound_deg2);
   std::filesystem::remove_all(dir);
 }
 
