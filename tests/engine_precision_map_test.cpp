@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <cmath>
 
 #include "engine/pose.h"
@@ -177,6 +179,64 @@ TEST(PrecisionMap, PredictsTheRmsErrorLocateMeasures) {
           << ToString(correction) << " at (" << c.x_m << ", " << c.y_m << ", " << c.heading_deg << " deg)";
     }
   }
+}
+
+// near the beacons' circle the errors bend along it (docs/positioning.md "Coverage"): on the
+// circle every bearing difference is constant (inscribed angles), so the weak direction of the
+// fix follows an arc of about the circle's radius R, and an error u along the major axis comes
+// with a sagitta u^2 / (2 R) towards the centre. The linear covariance misses that second-order
+// term: across the major axis the errors then have the mean lambda_max / (2 R) and the variance
+// lambda_min + lambda_max^2 / (2 R^2) (u normal). At (2.7, 1.8, 120 deg), 0.15 m inside the
+// circle of scenes/eurobot.json (R = 1.74 m by hand below), the ellipse is 31.5 by 0.71 mm and
+// the sagitta adds a third to the minor variance: why the k = 2 ellipse holds 0.83, not 0.865.
+TEST(PrecisionMap, AtTheBeaconCircleTheErrorsBendAlongIt) {
+  constexpr int kTurns = 1500;
+  constexpr double kVarianceTolerance = 0.10;  // 1500 samples of a kurtosis-3.7 spread: 4 % 1-sigma
+  constexpr double kMeanTolerance = 0.20;      // the mean: 7 % 1-sigma
+  const SceneLoadResult loaded = LoadScene(std::string(BEAMS_SOURCE_DIR) + "/scenes/eurobot.json");
+  ASSERT_TRUE(loaded.ok) << loaded.message;
+  SceneDef scene = loaded.scene;
+  Pose2 pose;
+  pose.pos_m = {2.7, 1.8};
+  pose.heading_rad = DegToRad(120.0);
+  scene.robots.resize(1);
+  scene.robots[0].pose = pose;
+  // the circle through the three beacons: centre where the perpendicular bisectors meet.
+  const Eigen::Vector2d a = scene.beacons[0].pos_m, b = scene.beacons[1].pos_m, c = scene.beacons[2].pos_m;
+  const double d = 2.0 * (a.x() * (b.y() - c.y()) + b.x() * (c.y() - a.y()) + c.x() * (a.y() - b.y()));
+  const Eigen::Vector2d centre((a.squaredNorm() * (b.y() - c.y()) + b.squaredNorm() * (c.y() - a.y()) + c.squaredNorm() * (a.y() - b.y())) / d,
+                               (a.squaredNorm() * (c.x() - b.x()) + b.squaredNorm() * (a.x() - c.x()) + c.squaredNorm() * (b.x() - a.x())) / d);
+  const double radius_m = (a - centre).norm();
+  Eigen::Matrix3d at_truth;
+  ASSERT_TRUE(PredictCovariance(pose, PredictedObservations(scene, pose), &at_truth));
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(at_truth.topLeftCorner<2, 2>());
+  const double lambda_min = eig.eigenvalues()[0], lambda_max = eig.eigenvalues()[1];
+  Eigen::Vector2d minor = eig.eigenvectors().col(0);
+  if (minor.dot(centre - pose.pos_m) < 0.0) minor = -minor;  // towards the centre
+  RobotRun run(scene, 0);
+  std::vector<TurnRecord> done;
+  RunningStats across;
+  auto add = [&](const TurnRecord& rec) {
+    const PoseEstimate e = LocateTurn(scene, rec, PoseOptionsFrom(scene));
+    if (e.ok()) across.Add((e.pose.pos_m - pose.pos_m).dot(minor));
+  };
+  for (int t = 0; t < kTurns; ++t) {
+    run.Step(pose, &done);
+    for (const TurnRecord& rec : done) add(rec);
+    done.clear();
+  }
+  run.Finish(&done);
+  for (const TurnRecord& rec : done) add(rec);
+  ASSERT_GE(across.count, kTurns * 95 / 100);
+  const double bent_mean_m = lambda_max / (2.0 * radius_m);
+  const double bent_variance_m2 = lambda_min + lambda_max * lambda_max / (2.0 * radius_m * radius_m);
+  std::printf("R %.3f m; across the major axis: mean %.3f mm (bent %.3f), sigma %.3f mm (linear %.3f, bent %.3f)\n",
+              radius_m, 1e3 * across.mean, 1e3 * bent_mean_m, 1e3 * std::sqrt(across.variance()), 1e3 * std::sqrt(lambda_min),
+              1e3 * std::sqrt(bent_variance_m2));
+  EXPECT_NEAR(radius_m, 1.7425, 1e-4);
+  EXPECT_NEAR(across.mean / bent_mean_m, 1.0, kMeanTolerance);
+  EXPECT_NEAR(across.variance() / bent_variance_m2, 1.0, kVarianceTolerance);
+  EXPECT_GT(across.variance() / lambda_min, 1.0 + 2.0 * kVarianceTolerance);  // the linear term alone is short
 }
 
 TEST(PrecisionMap, SymmetricFourBeaconsByHand) {

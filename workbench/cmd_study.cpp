@@ -314,25 +314,27 @@ int RunCurves(const CurvesOptions& opt) {
 
   // the CSV: one row per window, degrees. The exact columns are the phase averages in closed
   // form (ExactPhaseAveragedMoments) under the receiver's AND hypothesis without the natural
-  // noise and the AGC; the model column is the positioning's var(Phi_b) (BearingVariance_rad2
-  // for this beacon: the exact code part over the noisy window plus the natural noise).
+  // noise and the AGC; the model columns are the positioning's var(Phi_b) and bias
+  // (BearingVariance_rad2 and BearingBias_rad for this beacon: the exact code part over the
+  // noisy window plus the natural noise; the AGC's delay).
   const std::string stem = (fs::path(opt.out_dir) / fmt::format("study_{}_{}", code.name, opt.receiver)).string();
   std::string csv =
       "window_deg,power_mw,turns,accepted,rejected,mean_w_deg,bias_w_deg,var_w_deg2,mean_r_deg,var_r_deg2,mean_f_deg,"
-      "var_f_deg2,mean_b_deg,var_b_deg2,exact_var_b_deg2,exact_bias_w_deg,model_var_b_deg2,bound_var_b_deg2,"
-      "uncorrelated_var_b_deg2\n";
-  std::vector<double> x, bias_w, var_b, exact_var_b, exact_bias_w, model_var_b, var_r, var_f, mean_b;
+      "var_f_deg2,mean_b_deg,var_b_deg2,exact_var_b_deg2,exact_bias_w_deg,model_var_b_deg2,model_bias_b_deg,"
+      "bound_var_b_deg2,uncorrelated_var_b_deg2\n";
+  std::vector<double> x, bias_w, var_b, exact_var_b, exact_bias_w, model_var_b, model_bias_b, var_r, var_f, mean_b;
   auto deg = [](double rad) { return RadToDeg(rad); };
   auto deg2 = [](double rad2) { return RadToDeg(RadToDeg(rad2)); };
   for (const WindowStudy& w : r.windows) {
     const WindowMoments m = ExactPhaseAveragedMoments(code, sensor.bit_s, sensor.omega_rad_per_s(), w.window_rad, min_burst_s);
     const double model_rad2 = CodeVarianceB_rad2(sensor, code, w.window_rad) + NaturalVarianceB_rad2(sensor, w.window_rad);
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", CsvNum(deg(w.window_rad)),
+    const double model_bias_rad = BiasB_rad(sensor, w.window_rad);
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", CsvNum(deg(w.window_rad)),
                        CsvNum(w.power_w * 1e3), w.turns, w.accepted, w.rejected, CsvNum(deg(w.window_rad + w.w.mean)),
                        CsvNum(deg(w.w.mean)), CsvNum(deg2(w.w.variance())), CsvNum(deg(w.r.mean)),
                        CsvNum(deg2(w.r.variance())), CsvNum(deg(w.f.mean)), CsvNum(deg2(w.f.variance())),
                        CsvNum(deg(w.b.mean)), CsvNum(deg2(w.b.variance())), CsvNum(deg2(m.var_b_rad2)),
-                       CsvNum(deg(m.mean_w_rad)), CsvNum(deg2(model_rad2)), th.valid ? CsvNum(deg2(th.var_b_max_rad2)) : "",
+                       CsvNum(deg(m.mean_w_rad)), CsvNum(deg2(model_rad2)), CsvNum(deg(model_bias_rad)), th.valid ? CsvNum(deg2(th.var_b_max_rad2)) : "",
                        th.valid ? CsvNum(deg2(th.var_b_uncorrelated_rad2)) : "");
     if (w.accepted < 2) continue;
     x.push_back(deg(w.window_rad));
@@ -341,6 +343,7 @@ int RunCurves(const CurvesOptions& opt) {
     exact_var_b.push_back(deg2(m.var_b_rad2));
     exact_bias_w.push_back(deg(m.mean_w_rad));
     model_var_b.push_back(deg2(model_rad2));
+    model_bias_b.push_back(deg(model_bias_rad));
     var_r.push_back(deg2(w.r.variance()));
     var_f.push_back(deg2(w.f.variance()));
     mean_b.push_back(deg(w.b.mean));
@@ -414,6 +417,7 @@ int RunCurves(const CurvesOptions& opt) {
   fig18.title = "Mean of Phi_b - phi_B, " + rx + " (Figure 18)";
   fig18.y_label = "bias of Phi_b (deg)";
   fig18.series.push_back(Series("Monte Carlo, " + rx, x, mean_b, 0));
+  if (!ideal) fig18.series.push_back(Series("positioning model: AGC delay omega (d_r + d_f) / 2", x, model_bias_b, 3, true));
   render::ChartLine zero;
   zero.name = "theory, ideal receiver: unbiased (eq. 16)";
   zero.value = 0.0;
