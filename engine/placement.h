@@ -4,7 +4,8 @@
 // the mean of the precision map (engine/precision_map.h), under two constraints everywhere
 // on the table: at least 3 beacons in range, and no two beacons' windows merging (their
 // angular separation under the sum of the half windows plus the decoder's separation
-// timeout: their codes would collide). Deterministic: coordinate descent over a fixed
+// timeout: their codes would collide) or coming closer than the collision margin (1 deg by
+// default, kDefaultCollisionMargin_rad; 0 allowed). Deterministic: coordinate descent over a fixed
 // candidate set from fixed starts, then a shrinking pattern search (a short candidate list,
 // at most 5000 combinations, is searched whole); the start placement is kept unless
 // something feasible and better is found on the fine grid.
