@@ -3,6 +3,7 @@
 add_subdirectory(onboard)
 
 add_library(beams_engine STATIC
+  calibrate.cpp
   code_design.cpp
   enum_names.cpp
   json_reader.cpp

@@ -40,21 +40,33 @@ std::vector<BearingObservation> PredictedObservations(const SceneDef& scene, con
   return out;
 }
 
-std::vector<BearingObservation> TurnObservations(const SceneDef& scene, const TurnRecord& turn, double distance_m) {
+namespace {
+
+// TurnObservations, and the bias each bearing keeps after CorrectBearing.
+std::vector<BearingObservation> Observations(const SceneDef& scene, const TurnRecord& turn, double distance_m,
+                                             std::vector<double>* remaining_rad) {
   std::vector<BearingObservation> out;
   auto add = [&](const Detection& d) {
     if (d.status != DetectionStatus::kAccepted || d.id < 0 || d.id >= static_cast<int>(scene.beacons.size())) return;
+    const CorrectedBearing c = CorrectBearing(scene, d);
     BearingObservation o;
     o.beacon = d.id;
     o.beacon_m = scene.beacons[static_cast<size_t>(d.id)].pos_m;
-    o.bearing_rad = d.phi_b_rad;
+    o.bearing_rad = c.bearing_rad;
     o.variance_rad2 = ObservationVariance_rad2(scene, d.id, distance_m);
     out.push_back(o);
+    if (remaining_rad) remaining_rad->push_back(c.remaining_bias_rad);
   };
   for (const Observation& o : turn.observations)
     if (o.status == ObservationStatus::kOk || o.status == ObservationStatus::kWrong) add(o.detection);
   for (const Detection& d : turn.unmatched) add(d);
   return out;
+}
+
+}  // namespace
+
+std::vector<BearingObservation> TurnObservations(const SceneDef& scene, const TurnRecord& turn, double distance_m) {
+  return Observations(scene, turn, distance_m, nullptr);
 }
 
 PoseOptions PoseOptionsFrom(const SceneDef& scene) {
@@ -65,8 +77,49 @@ PoseOptions PoseOptionsFrom(const SceneDef& scene) {
 }
 
 double RemainingBias_rad(const SceneDef& scene, int beacon, double distance_m) {
-  if (scene.positioning.bias_correction == BiasCorrection::kModel) return 0.0;
-  return BearingBias_rad(scene, beacon, distance_m);
+  switch (scene.positioning.bias_correction) {
+    case BiasCorrection::kModel: return 0.0;
+    case BiasCorrection::kNone: return BearingBias_rad(scene, beacon, distance_m);
+    case BiasCorrection::kCalibration: break;
+  }
+  const BeaconDef& b = scene.beacons[static_cast<size_t>(beacon)];
+  const double window = 2.0 * HalfWindow_rad(scene.sensor, b.power_w, distance_m);
+  const BiasCorrectionResult r = Correct(scene.sensor.calibration, b.code, window);
+  return r.ok() ? r.bias_sigma_rad : BearingBias_rad(scene, beacon, distance_m);
+}
+
+CorrectedBearing CorrectBearing(const SceneDef& scene, const Detection& d) {
+  CorrectedBearing c;
+  c.bearing_rad = d.phi_b_rad;
+  if (scene.positioning.bias_correction != BiasCorrection::kCalibration || d.id < 0 ||
+      d.id >= static_cast<int>(scene.beacons.size()))
+    return c;
+  const Code& code = scene.beacons[static_cast<size_t>(d.id)].code;
+  const BiasCorrectionResult r = Correct(scene.sensor.calibration, code, d.phi_w_rad);
+  c.status = r.status;
+  if (r.ok()) {
+    c.bearing_rad = WrapTwoPi(d.phi_b_rad - r.bias_rad);
+    c.remaining_bias_rad = r.bias_sigma_rad;
+    return c;
+  }
+  // refused: the bias stays, as large as at the nearer end of the calibration.
+  if (const CodeCalibration* t = scene.sensor.calibration.Find(code); t != nullptr && !t->knots.empty()) {
+    const CalibrationKnot& end = d.phi_w_rad < t->knots.front().window_rad ? t->knots.front() : t->knots.back();
+    c.remaining_bias_rad = std::abs(end.bias_rad) + end.bias_sigma_rad;
+  }
+  return c;
+}
+
+double PoseBearing_rad(const SceneDef& scene, const Observation& o) {
+  const Detection& d = o.detection;
+  switch (scene.positioning.bias_correction) {
+    case BiasCorrection::kNone: return d.phi_b_rad;
+    case BiasCorrection::kModel:
+      return o.beacon >= 0 && o.in_range ? WrapTwoPi(d.phi_b_rad - BearingBias_rad(scene, o.beacon, o.truth.distance_m))
+                                         : d.phi_b_rad;
+    case BiasCorrection::kCalibration: break;
+  }
+  return CorrectBearing(scene, d).bearing_rad;
 }
 
 Eigen::Vector3d SystematicShift(const Pose2& pose, const std::vector<BearingObservation>& observations,
@@ -98,15 +151,34 @@ void AddSystematic(const Eigen::Vector3d& shift, PoseEstimate* e) {
   e->heading_sigma_rad = std::sqrt(e->covariance(2, 2));
 }
 
+void AddSystematicSpread(const Pose2& pose, const std::vector<BearingObservation>& observations,
+                         const std::vector<double>& bias_rad, const std::vector<bool>& use, PoseEstimate* e) {
+  Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();
+  std::vector<double> one(bias_rad.size(), 0.0);
+  for (size_t i = 0; i < bias_rad.size(); ++i) {
+    if (bias_rad[i] == 0.0 || (!use.empty() && !use[i])) continue;
+    one[i] = bias_rad[i];
+    const Eigen::Vector3d s = SystematicShift(pose, observations, one, use);
+    one[i] = 0.0;
+    spread += s * s.transpose();
+  }
+  if (spread.isZero(0.0)) return;
+  e->covariance += spread;
+  e->ellipse = EllipseFromCovariance(e->covariance.topLeftCorner<2, 2>(), e->pose.pos_m, e->ellipse.k_sigma);
+  e->heading_sigma_rad = std::sqrt(e->covariance(2, 2));
+}
+
 PoseEstimate LocateTurn(const SceneDef& scene, const TurnRecord& turn, const PoseOptions& options) {
   const double nominal = 0.5 * std::hypot(scene.table.width_m, scene.table.height_m);
-  std::vector<BearingObservation> obs = TurnObservations(scene, turn, nominal);
+  std::vector<double> remaining;
+  std::vector<BearingObservation> obs = Observations(scene, turn, nominal, &remaining);
   // a beacon out of range at the nominal distance still has a finite variance from its fix.
   for (BearingObservation& o : obs)
     if (!std::isfinite(o.variance_rad2)) o.variance_rad2 = ObservationVariance_rad2(scene, o.beacon, 0.0);
   PoseEstimate first = EstimatePose(obs, options);
   if (!first.ok()) return first;
   const bool correct = scene.positioning.bias_correction == BiasCorrection::kModel;
+  const bool calibrated = scene.positioning.bias_correction == BiasCorrection::kCalibration;
   std::vector<double> left(obs.size(), 0.0);
   for (size_t i = 0; i < obs.size(); ++i) {
     BearingObservation& o = obs[i];
@@ -114,10 +186,13 @@ PoseEstimate LocateTurn(const SceneDef& scene, const TurnRecord& turn, const Pos
     const double v = ObservationVariance_rad2(scene, o.beacon, distance_m);
     if (std::isfinite(v)) o.variance_rad2 = v;
     if (correct) o.bearing_rad = WrapTwoPi(o.bearing_rad - BearingBias_rad(scene, o.beacon, distance_m));
-    left[i] = RemainingBias_rad(scene, o.beacon, distance_m);
+    if (!calibrated) left[i] = RemainingBias_rad(scene, o.beacon, distance_m);
   }
+  if (calibrated) left = remaining;
   PoseEstimate e = EstimatePose(obs, options);
-  if (e.ok()) AddSystematic(SystematicShift(e.pose, obs, left, e.inlier), &e);
+  if (!e.ok()) return e;
+  if (calibrated) AddSystematicSpread(e.pose, obs, left, e.inlier, &e);
+  else AddSystematic(SystematicShift(e.pose, obs, left, e.inlier), &e);
   return e;
 }
 

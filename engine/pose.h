@@ -29,8 +29,25 @@ double ObservationVariance_rad2(const SceneDef& scene, int beacon, double distan
 std::vector<BearingObservation> TurnObservations(const SceneDef& scene, const TurnRecord& turn, double distance_m);
 
 // the bias a bearing keeps after the scene's correction (positioning.bias_correction): 0 when
-// the model's bias is subtracted, the model's bias when it is not.
+// the model's bias is subtracted, the model's bias when it is not, the calibration's own
+// uncertainty at the window the beacon makes at that distance when it is calibrated.
 double RemainingBias_rad(const SceneDef& scene, int beacon, double distance_m);
+
+// one accepted bearing as the pose uses it with positioning.bias_correction "calibration":
+// Phi_b less the calibration's bias at the measured window Phi_w (what a robot can do). A
+// window outside the calibration's is not corrected, and its whole bias, taken as the end
+// knot's, stays. Other corrections leave Phi_b as it is (the model's needs a distance:
+// LocateTurn). `remaining_bias_rad` is what is left: the fit's uncertainty when corrected.
+struct CorrectedBearing {
+  double bearing_rad = 0.0;
+  double remaining_bias_rad = 0.0;
+  CorrectionStatus status = CorrectionStatus::kUnknownCode;  // of the calibration, when used
+};
+CorrectedBearing CorrectBearing(const SceneDef& scene, const Detection& detection);
+
+// the bearing a simulated observation's pose uses (Observation::phi_c_rad): calibrated as
+// CorrectBearing, less the model's bias at the true distance with "model", Phi_b with "none".
+double PoseBearing_rad(const SceneDef& scene, const Observation& observation);
 
 // the pose change that biases on the bearings make, to first order: (J^T W J)^-1 J^T W b,
 // over the observations with `use` (all when empty); (x m, y m, heading rad).
@@ -40,11 +57,16 @@ Eigen::Vector3d SystematicShift(const Pose2& pose, const std::vector<BearingObse
 // adds the systematic term s s^T of a shift to the estimate's covariance, ellipse and heading
 // sigma (a remaining bias is a fixed error, not noise: docs/positioning.md "Coverage").
 void AddSystematic(const Eigen::Vector3d& shift, PoseEstimate* estimate);
+// the same for biases of unknown sign, independent between bearings: the covariance of the
+// shift, sum over the bearings of s_i s_i^T with s_i the shift of bias_rad[i] alone.
+void AddSystematicSpread(const Pose2& pose, const std::vector<BearingObservation>& observations,
+                         const std::vector<double>& bias_rad, const std::vector<bool>& use, PoseEstimate* estimate);
 
 // the pose of one turn as a robot would compute it: a first fit with the variances at the
 // table's half diagonal, then a second with the variances at the distances from that fit and
-// the bearings corrected by the model's bias there (positioning.bias_correction); the bias
-// left enters the covariance as a systematic term.
+// the bearings corrected by the model's bias there, or by the calibration's at the measured
+// windows from the start (positioning.bias_correction); the bias left enters the covariance
+// as a systematic term.
 PoseEstimate LocateTurn(const SceneDef& scene, const TurnRecord& turn, const PoseOptions& options = {});
 
 // the pose options a scene asks for (its "positioning" section).

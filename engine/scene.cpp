@@ -3,10 +3,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
+#include "engine/calibrate.h"
 #include "engine/grid.h"
 #include "engine/json_reader.h"
 #include "engine/number_format.h"
@@ -57,7 +59,25 @@ void ParseAgc(JsonReader r, AgcDef* d) {
   r.Finish();
 }
 
-void ParseSensor(JsonReader r, SensorDef* d) {
+// sensor.calibration: a file (relative to the scene's folder) or an inline object.
+void ParseCalibrationField(JsonReader& r, const std::string& base_dir, SensorDef* d) {
+  const nlohmann::json* node = r.Raw("calibration");
+  if (node == nullptr) return;
+  const std::string where = r.Child("calibration");
+  if (node->is_object()) {
+    d->calibration = ReadCalibration(JsonReader(*node, where));
+    return;
+  }
+  if (!node->is_string() || node->get<std::string>().empty())
+    throw JsonError{where, "a calibration file name or an inline calibration object", JsonReader::Describe(*node)};
+  std::filesystem::path file(node->get<std::string>());
+  if (file.is_relative() && !base_dir.empty()) file = std::filesystem::path(base_dir) / file;
+  const CalibrationLoadResult loaded = LoadCalibration(file.string());
+  if (!loaded.ok) throw JsonError{where, "a readable calibration file", loaded.message};
+  d->calibration = loaded.calibration;
+}
+
+void ParseSensor(JsonReader r, const std::string& base_dir, SensorDef* d) {
   d->timer_hz = r.PositiveNumber("timer_hz", d->timer_hz);
   d->steps_per_turn = r.Integer("steps_per_turn", d->steps_per_turn, 1, 100000000);
   d->bit_s = UsToS(r.PositiveNumber("bit_us", SToUs(d->bit_s)));
@@ -73,6 +93,7 @@ void ParseSensor(JsonReader r, SensorDef* d) {
   ParseReceiver(r.Object("receiver"), &d->receiver);
   ParseNoise(r.Object("noise"), &d->noise);
   ParseAgc(r.Object("agc"), &d->agc);
+  ParseCalibrationField(r, base_dir, d);
   r.Finish();
   // the timer must tick at least once per bit, or no duration can be measured.
   if (d->bit_s * d->timer_hz < 2.0)
@@ -243,7 +264,8 @@ void ParseRender(JsonReader r, RenderDef* d) {
   r.Finish();
 }
 
-void ParsePositioning(JsonReader r, PositioningDef* d) {
+void ParsePositioning(JsonReader r, bool calibrated, PositioningDef* d) {
+  if (calibrated) d->bias_correction = BiasCorrection::kCalibration;
   d->bearing_sigma_rad = DegToRad(r.Number("bearing_sigma_deg", RadToDeg(d->bearing_sigma_rad), 0.0, 10.0));
   d->bearing_variance = r.Enum("bearing_variance", kBearingVarianceModelNames, d->bearing_variance);
   d->bias_correction = r.Enum("bias_correction", kBiasCorrectionNames, d->bias_correction);
@@ -301,7 +323,7 @@ void ParsePlacement(JsonReader r, PlacementDef* d) {
   r.Finish();
 }
 
-void ParseTop(const nlohmann::json& doc, SceneDef* s) {
+void ParseTop(const nlohmann::json& doc, const std::string& base_dir, SceneDef* s) {
   JsonReader r(doc, "");
   s->name = r.String("name", s->name);
   s->description = r.String("description", s->description);
@@ -311,7 +333,7 @@ void ParseTop(const nlohmann::json& doc, SceneDef* s) {
   s->table.width_m = table.Number("width_m", s->table.width_m, kMinTable_m, kMaxTable_m);
   s->table.height_m = table.Number("height_m", s->table.height_m, kMinTable_m, kMaxTable_m);
   table.Finish();
-  ParseSensor(r.Object("sensor"), &s->sensor);
+  ParseSensor(r.Object("sensor"), base_dir, &s->sensor);
 
   const std::vector<nlohmann::json> beacons = r.Array("beacons");
   if (!r.Has("beacons")) throw JsonError{"beacons", "an array of beacons (required field)", "nothing"};
@@ -342,7 +364,17 @@ void ParseTop(const nlohmann::json& doc, SceneDef* s) {
     s->robots.push_back(ParseRobot(JsonReader(robots[i], path), static_cast<int>(i)));
   }
   ParseRender(r.Object("render"), &s->render);
-  ParsePositioning(r.Object("positioning"), &s->positioning);
+  ParsePositioning(r.Object("positioning"), !s->sensor.calibration.empty(), &s->positioning);
+  if (s->positioning.bias_correction == BiasCorrection::kCalibration) {
+    if (s->sensor.calibration.empty())
+      throw JsonError{"positioning.bias_correction", "\"model\" or \"none\" unless sensor.calibration names a calibration",
+                      "\"calibration\" without one"};
+    for (size_t i = 0; i < s->beacons.size(); ++i)
+      if (s->sensor.calibration.Find(s->beacons[i].code) == nullptr)
+        throw JsonError{"sensor.calibration", "a table for every beacon's code (beacons[" + std::to_string(i) + "] has " +
+                                                  CodeLabel(s->beacons[i]) + ")",
+                        "none for " + BitString(s->beacons[i].code)};
+  }
   ParsePlacement(r.Object("placement"), &s->placement);
   // the map and search grids over this table stay within kMaxGridCells.
   std::string why;
@@ -457,7 +489,7 @@ SceneLoadResult ParseScene(std::string_view json_text, std::string_view source) 
     if (stem.size() > 5 && stem.ends_with(".json")) stem.resize(stem.size() - 5);
     scene.name = stem;
     scene.description.clear();
-    ParseTop(doc, &scene);
+    ParseTop(doc, std::filesystem::path(src).parent_path().string(), &scene);
     result.scene = std::move(scene);
     result.ok = true;
   } catch (const JsonError& e) {
@@ -529,6 +561,7 @@ std::string SceneToJson(const SceneDef& s) {
                    {"reference_window_deg", Clean(RadToDeg(d.agc.reference_window_rad))},
                    {"window_exponent", d.agc.window_exponent},
                    {"saturation_window_deg", Clean(RadToDeg(d.agc.saturation_window_rad))}};
+  if (!d.calibration.empty()) sensor["calibration"] = nlohmann::ordered_json::parse(CalibrationToJson(d.calibration));
   j["sensor"] = sensor;
   nlohmann::ordered_json beacons = nlohmann::ordered_json::array();
   for (const BeaconDef& b : s.beacons) {

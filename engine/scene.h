@@ -12,6 +12,7 @@
 
 #include "engine/enum_names.h"
 #include "engine/motion_def.h"
+#include "engine/onboard/calibration.h"
 #include "engine/onboard/code.h"
 #include "engine/onboard/geometry.h"
 
@@ -100,6 +101,9 @@ struct SensorDef {
   ReceiverDef receiver;
   NoiseDef noise;
   AgcDef agc;
+  // the bias calibration of this receiver (sensor.calibration: a file relative to the scene
+  // or inline; engine/onboard/calibration.h); empty when the scene names none.
+  Calibration calibration;
 
   // turret angular speed omega = 2 pi timer_hz / steps_per_turn (10.016 turn/s).
   double omega_rad_per_s() const { return 6.283185307179586476925 * timer_hz / steps_per_turn; }
@@ -130,11 +134,13 @@ inline const char* ToString(BearingVarianceModel model) { return NameOf(model, k
 // what is done with the bias of each bearing before the fit (positioning.bias_correction,
 // engine/pose.h). Whatever bias is left enters the covariance as a systematic term.
 enum class BiasCorrection {
-  kModel,  // subtract the receiver model's bias at the distance from a first fit
-  kNone,   // keep it: the whole bias is systematic
+  kModel,        // subtract the receiver model's bias at the distance from a first fit
+  kNone,         // keep it: the whole bias is systematic
+  kCalibration,  // subtract the calibration's bias at the measured window (sensor.calibration);
+                 // the default when the scene names a calibration
 };
-inline constexpr NamedValue<BiasCorrection> kBiasCorrectionNames[] = {{BiasCorrection::kModel, "model"},
-                                                                      {BiasCorrection::kNone, "none"}};
+inline constexpr NamedValue<BiasCorrection> kBiasCorrectionNames[] = {
+    {BiasCorrection::kModel, "model"}, {BiasCorrection::kNone, "none"}, {BiasCorrection::kCalibration, "calibration"}};
 inline const char* ToString(BiasCorrection c) { return NameOf(c, kBiasCorrectionNames); }
 
 // how positions are predicted and estimated (the "positioning" section, engine/pose.h and

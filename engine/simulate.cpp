@@ -5,6 +5,7 @@
 
 #include "engine/onboard/units.h"
 #include "engine/onboard_defs.h"
+#include "engine/pose.h"
 
 namespace beams {
 
@@ -25,7 +26,7 @@ void Reset(Observation* o) {
   o->status = ObservationStatus::kMissed;
   o->in_range = false;
   o->truth = WindowTruth{};
-  o->error_rad = 0.0;
+  o->phi_c_rad = o->error_rad = 0.0;
   Detection& d = o->detection;
   d.tick_r = d.tick_f = 0;
   d.phi_r_rad = d.phi_f_rad = d.phi_b_rad = d.phi_w_rad = 0.0;
@@ -69,7 +70,8 @@ void RobotRun::Match(const Detection& d) {
     o.detection = d;
     if (d.status != DetectionStatus::kAccepted) o.status = ObservationStatus::kRejected;
     else o.status = d.id == o.beacon ? ObservationStatus::kOk : ObservationStatus::kWrong;
-    o.error_rad = WrapPi(d.phi_b_rad - o.truth.bearing_rad);
+    o.phi_c_rad = PoseBearing_rad(scene_, o);
+    o.error_rad = WrapPi(o.phi_c_rad - o.truth.bearing_rad);
   };
   if (d.status != DetectionStatus::kAccepted || matches_.size() == 1) {
     for (Observation* o : matches_) assign(*o);

@@ -33,7 +33,9 @@ struct Observation {
   bool in_range = false;
   WindowTruth truth;      // valid when in_range
   Detection detection;    // valid unless kMissed
-  double error_rad = 0;   // Phi_b - true bearing, wrapped to [-pi, pi), when detected
+  double phi_c_rad = 0;   // the bearing the pose uses: Phi_b corrected for its bias
+                          // (positioning.bias_correction, engine/pose.h PoseBearing_rad)
+  double error_rad = 0;   // phi_c - true bearing, wrapped to [-pi, pi), when detected
 };
 
 // why an observation is what it is, one line: the decoder's reason when seen, "no window

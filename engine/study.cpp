@@ -35,8 +35,13 @@ const WindowTruth* MatchTruth(const std::vector<WindowTruth>& truths, const Dete
 }
 
 // the errors of one accepted detection.
-void AddSample(const WindowTruth& t, const Detection& d, WindowStudy* out) {
+void AddSample(const WindowTruth& t, const Detection& d, const CodeCalibration* correction, WindowStudy* out) {
   const double half = 0.5 * t.window_rad;
+  if (correction) {
+    const BiasCorrectionResult c = Evaluate(*correction, d.phi_w_rad);
+    if (c.ok()) out->c.Add(WrapPi(d.phi_b_rad - c.bias_rad - t.bearing_rad));
+    else ++out->refused;
+  }
   out->r.Add(WrapPi(d.phi_r_rad - (t.bearing_rad - half)));
   out->f.Add(WrapPi(d.phi_f_rad - (t.bearing_rad + half)));
   out->b.Add(WrapPi(d.phi_b_rad - t.bearing_rad));
@@ -133,7 +138,7 @@ WindowStudy RunStudyWindow(const SensorDef& sensor, const Code& code, double win
       if (t == nullptr) continue;
       if (d.status == DetectionStatus::kAccepted) {
         ++out.accepted;
-        AddSample(*t, d, &out);
+        AddSample(*t, d, options.correction, &out);
       } else {
         ++out.rejected;
       }
@@ -218,10 +223,17 @@ std::vector<double> WindowRange_rad(double from_rad, double to_rad, double step_
 StudySummary Summarise(const StudyResult& result) {
   StudySummary s;
   RunningStats bias_w;
-  bool first = true;
+  bool first = true, first_c = true;
   for (const WindowStudy& w : result.windows) {
     s.turns += w.turns;
     s.accepted += w.accepted;
+    s.refused += w.refused;
+    if (w.c.count >= 2) {
+      s.var_c_max_rad2 = std::max(s.var_c_max_rad2, w.c.variance());
+      s.corrected_min_rad = first_c ? w.c.mean : std::min(s.corrected_min_rad, w.c.mean);
+      s.corrected_max_rad = first_c ? w.c.mean : std::max(s.corrected_max_rad, w.c.mean);
+      first_c = false;
+    }
     if (w.b.count < 2) continue;
     bias_w.Add(w.w.mean);
     if (first || w.b.variance() > s.var_b_max_rad2) {

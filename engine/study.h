@@ -32,6 +32,9 @@ struct StudyOptions {
   // sampling of the stationary phase that section VI-C assumes, with the tick quantisation
   // zero-mean. false: nominal clock, fixed heading.
   bool stationary = true;
+  // when set, each accepted Phi_b is also corrected by this calibration at its measured
+  // window (WindowStudy::c); the table must outlive the study.
+  const CodeCalibration* correction = nullptr;
 
   bool Validate(std::string* why) const;
 };
@@ -47,6 +50,8 @@ struct WindowStudy {
   RunningStats f;           // Phi_f - phi_F
   RunningStats b;           // Phi_b - phi_B
   RunningStats w;           // Phi_w - phi_W
+  RunningStats c;           // Phi_b - bias(Phi_w) - phi_B with StudyOptions::correction
+  int64_t refused = 0;      // corrections refused (Phi_w outside the calibration's windows)
 };
 
 struct StudyResult {
@@ -107,6 +112,12 @@ struct StudySummary {
   int64_t accepted = 0;
   int64_t turns = 0;
   double bias_b_range_rad() const { return bias_b_max_rad - bias_b_min_rad; }
+  // the same for the corrected bearings (StudyOptions::correction), else 0.
+  double corrected_min_rad = 0.0;
+  double corrected_max_rad = 0.0;
+  double var_c_max_rad2 = 0.0;
+  int64_t refused = 0;
+  double corrected_range_rad() const { return corrected_max_rad - corrected_min_rad; }
 };
 StudySummary Summarise(const StudyResult& result);
 

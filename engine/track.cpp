@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "engine/odometry.h"
+#include "engine/pose.h"
 #include "engine/simulate.h"
 #include "engine/trajectory.h"
 #include "engine/onboard/units.h"
@@ -137,7 +138,7 @@ class RobotTracker {
       TrackBearing b;
       b.beacon = d.id;
       b.time_s = sweep.TickTime_s(0.5 * (static_cast<double>(d.tick_r) + static_cast<double>(d.tick_f)));
-      b.bearing_rad = d.phi_b_rad;
+      b.bearing_rad = CorrectBearing(scene_, d).bearing_rad;
       b.kind = kind;
       b.matched = matched;
       t->bearings.push_back(b);

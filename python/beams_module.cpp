@@ -89,7 +89,8 @@ struct SimulateRow {
   int robot = 0;
   int beacon = 0;
   const char* status = "";
-  double true_deg = NAN, phi_r_deg = NAN, phi_f_deg = NAN, phi_b_deg = NAN, phi_w_deg = NAN, error_deg = NAN;
+  double true_deg = NAN, phi_r_deg = NAN, phi_f_deg = NAN, phi_b_deg = NAN, phi_c_deg = NAN, phi_w_deg = NAN,
+         error_deg = NAN;
   double window_deg = NAN, distance_m = NAN;
   const char* decoder = "";  // empty when no window was seen
   int64_t bad_durations = -1;
@@ -113,6 +114,7 @@ SimulateRow Row(const SceneDef& scene, const TurnRecord& rec, const Observation&
     row.phi_r_deg = RadToDeg(d.phi_r_rad);
     row.phi_f_deg = RadToDeg(d.phi_f_rad);
     row.phi_b_deg = RadToDeg(d.phi_b_rad);
+    row.phi_c_deg = RadToDeg(o.phi_c_rad);
     row.phi_w_deg = RadToDeg(d.phi_w_rad);
     row.error_deg = RadToDeg(o.error_rad);
     row.decoder = ToString(d.status);
@@ -172,8 +174,8 @@ py::object Simulate(const Scene& scene, int64_t turns, const std::optional<uint6
   text_field("robot", robots);
   text_field("beacon", beacons);
   text_field("status", statuses);
-  const char* const angles[] = {"true_deg", "phi_r_deg", "phi_f_deg", "phi_b_deg", "phi_w_deg", "error_deg",
-                                "window_deg", "distance_m"};
+  const char* const angles[] = {"true_deg", "phi_r_deg", "phi_f_deg", "phi_b_deg", "phi_c_deg", "phi_w_deg",
+                                "error_deg", "window_deg", "distance_m"};
   for (const char* name : angles) fields.append(py::make_tuple(name, "f8"));
   text_field("decoder", decoders);
   fields.append(py::make_tuple("bad_durations", "i8"));
@@ -189,6 +191,7 @@ py::object Simulate(const Scene& scene, int64_t turns, const std::optional<uint6
   out["phi_r_deg"] = NumberColumn<double>(rows, [](const SimulateRow& r) { return r.phi_r_deg; });
   out["phi_f_deg"] = NumberColumn<double>(rows, [](const SimulateRow& r) { return r.phi_f_deg; });
   out["phi_b_deg"] = NumberColumn<double>(rows, [](const SimulateRow& r) { return r.phi_b_deg; });
+  out["phi_c_deg"] = NumberColumn<double>(rows, [](const SimulateRow& r) { return r.phi_c_deg; });
   out["phi_w_deg"] = NumberColumn<double>(rows, [](const SimulateRow& r) { return r.phi_w_deg; });
   out["error_deg"] = NumberColumn<double>(rows, [](const SimulateRow& r) { return r.error_deg; });
   out["window_deg"] = NumberColumn<double>(rows, [](const SimulateRow& r) { return r.window_deg; });

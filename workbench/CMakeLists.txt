@@ -8,6 +8,7 @@ add_subdirectory(drawing)
 file(RELATIVE_PATH beams_drawing_reldir "/${CMAKE_INSTALL_BINDIR}" "/${CMAKE_INSTALL_LIBDIR}/beams")
 add_library(beams_cli STATIC
   cli_common.cpp
+  cmd_calibrate.cpp
   cmd_codes.cpp
   cmd_decode.cpp
   cmd_locate.cpp

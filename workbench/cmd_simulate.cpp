@@ -48,11 +48,11 @@ class Printer {
 
   void Header() {
     if (format_ == Format::kTable)
-      fmt::format_to(std::back_inserter(buf_), "{:>6} {:<8} {:<8} {:<8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}  {}\n",
+      fmt::format_to(std::back_inserter(buf_), "{:>6} {:<8} {:<8} {:<8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}  {}\n",
                      "turn", "robot", "beacon", "status", "true_deg", "phi_r_deg", "phi_f_deg", "phi_b_deg",
-                     "phi_w_deg", "error_deg", "note");
+                     "phi_c_deg", "phi_w_deg", "error_deg", "note");
     if (format_ == Format::kCsv)
-      buf_ += "turn,robot,beacon,status,true_deg,phi_r_deg,phi_f_deg,phi_b_deg,phi_w_deg,error_deg,window_deg,"
+      buf_ += "turn,robot,beacon,status,true_deg,phi_r_deg,phi_f_deg,phi_b_deg,phi_c_deg,phi_w_deg,error_deg,window_deg,"
               "distance_m,bad_durations,reason\n";
   }
 
@@ -71,6 +71,7 @@ class Printer {
         Field("phi_r_deg", seen, RadToDeg(d.phi_r_rad));
         Field("phi_f_deg", seen, RadToDeg(d.phi_f_rad));
         Field("phi_b_deg", seen, RadToDeg(d.phi_b_rad));
+        Field("phi_c_deg", seen, RadToDeg(o.phi_c_rad));
         Field("phi_w_deg", seen, RadToDeg(d.phi_w_rad));
         Field("error_deg", seen, RadToDeg(o.error_rad));
         Field("window_deg", o.in_range, RadToDeg(o.truth.window_rad));
@@ -81,18 +82,18 @@ class Printer {
         }
         fmt::format_to(std::back_inserter(buf_), ",\"reason\":\"{}\"}}\n", Reason(o));
       } else if (format_ == Format::kCsv) {
-        fmt::format_to(std::back_inserter(buf_), "{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", rec.turn, robot,
+        fmt::format_to(std::back_inserter(buf_), "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", rec.turn, robot,
                        beacon, status, Cell(o.in_range, true_deg), Cell(seen, RadToDeg(d.phi_r_rad)),
-                       Cell(seen, RadToDeg(d.phi_f_rad)), Cell(seen, RadToDeg(d.phi_b_rad)),
+                       Cell(seen, RadToDeg(d.phi_f_rad)), Cell(seen, RadToDeg(d.phi_b_rad)), Cell(seen, RadToDeg(o.phi_c_rad)),
                        Cell(seen, RadToDeg(d.phi_w_rad)), Cell(seen, RadToDeg(o.error_rad)),
                        Cell(o.in_range, RadToDeg(o.truth.window_rad)), Cell(o.in_range, o.truth.distance_m),
                        seen ? d.bad_durations : 0, Reason(o));
       } else {
         constexpr int k = kDegDecimals;
-        fmt::format_to(std::back_inserter(buf_), "{:>6} {:<8} {:<8} {:<8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}  {}\n",
+        fmt::format_to(std::back_inserter(buf_), "{:>6} {:<8} {:<8} {:<8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}  {}\n",
                        rec.turn, robot, beacon, status, Cell(o.in_range, true_deg, k),
                        Cell(seen, RadToDeg(d.phi_r_rad), k), Cell(seen, RadToDeg(d.phi_f_rad), k),
-                       Cell(seen, RadToDeg(d.phi_b_rad), k), Cell(seen, RadToDeg(d.phi_w_rad), k),
+                       Cell(seen, RadToDeg(d.phi_b_rad), k), Cell(seen, RadToDeg(o.phi_c_rad), k), Cell(seen, RadToDeg(d.phi_w_rad), k),
                        Cell(seen, RadToDeg(o.error_rad), k), Reason(o));
       }
     }

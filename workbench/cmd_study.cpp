@@ -11,6 +11,7 @@
 #include <optional>
 #include <thread>
 
+#include "engine/calibrate.h"
 #include "engine/number_format.h"
 #include "engine/statistics.h"
 #include "engine/study.h"
@@ -416,43 +417,76 @@ struct AccuracyOptions {
   std::vector<std::string> codes;
 };
 
+// the calibration of the corrected accuracy: the protocol of `beams calibrate` for a
+// beacon of the default power, on the seed after the evaluation's.
+CodeCalibration AccuracyCalibration(const SensorDef& sensor, const Code& code, const StudyOptions& so, Progress* progress) {
+  CalibrateOptions co;
+  co.turns = so.turns;
+  co.seed = so.seed + 1;
+  co.threads = so.threads;
+  bool stopped = false;
+  CodeCalibration t = CalibrateCode(sensor, code, code.name, BeaconDef{}.power_w, co,
+                                    [&](int64_t, int64_t) {
+                                      progress->Add();
+                                      return !Interrupted();
+                                    },
+                                    &stopped);
+  if (!stopped && t.knots.empty()) throw InputError(code.name + ": the calibration never decoded the beacon");
+  return t;
+}
+
 int RunAccuracy(const AccuracyOptions& opt) {
   const SensorDef sensor = SensorOf(opt.common);
   std::vector<Code> codes = opt.codes.empty() ? PaperCodes() : ParseCodes(opt.codes, "--code");
   const std::vector<double> windows = PaperWindowsOrThrow(sensor, opt.windows);
   const StudyOptions so = MakeStudyOptions(opt.common);
+  const int64_t steps = static_cast<int64_t>(CalibrationWindows_rad(sensor, BeaconDef{}.power_w, CalibrateOptions{}).size());
   CatchInterrupt catching;
-  Progress progress("beams study accuracy", static_cast<int64_t>(codes.size() * windows.size()), "windows");
+  Progress progress("beams study accuracy", static_cast<int64_t>(codes.size()) * (static_cast<int64_t>(windows.size()) + steps),
+                    "windows");
   size_t finished = 0;
   std::string out;
   if (opt.common.format == Format::kTable) {
-    out += fmt::format("accuracy over the working range {}-{} deg ({} windows x {} turns, experiment-like receiver)\n",
+    out += fmt::format("accuracy over the working range {}-{} deg ({} windows x {} turns, experiment-like receiver; corrected: "
+                       "calibrated on seed {})\n",
                        TableNum(RadToDeg(windows.front()), kDegDecimals), TableNum(RadToDeg(windows.back()), kDegDecimals), opt.windows,
-                       opt.common.turns);
-    out += fmt::format("{:<6} {:>12} {:>12} {:>14} {:>14} {:>12}   paper: range {} deg, error {} deg\n", "code",
-                       "bias_min_deg", "bias_max_deg", "bias_range_deg", "var_b_max_deg2", "error_deg", kPaperBiasRange_deg,
-                       kPaperError_deg);
+                       opt.common.turns, so.seed + 1);
+    out += fmt::format("{:<6} {:>12} {:>12} {:>14} {:>14} {:>12} {:>15} {:>15}   paper: range {} deg, error {} deg\n", "code",
+                       "bias_min_deg", "bias_max_deg", "bias_range_deg", "var_b_max_deg2", "error_deg", "corr_range_deg",
+                       "corr_error_deg", kPaperBiasRange_deg, kPaperError_deg);
   }
   for (const Code& c : codes) {
-    const StudyResult result = RunOrThrow(sensor, c, windows, so, &progress);
+    const CodeCalibration table = AccuracyCalibration(sensor, c, so, &progress);
+    if (Interrupted()) break;
+    StudyOptions corrected = so;
+    corrected.correction = &table;
+    const StudyResult result = RunOrThrow(sensor, c, windows, corrected, &progress);
     if (result.stopped) break;
     ++finished;
     const StudySummary s = Summarise(result);
     const double range = RadToDeg(s.bias_b_range_rad());
     const double var = RadToDeg(RadToDeg(s.var_b_max_rad2));
     const double error = std::sqrt(var + range * range);
+    const double c_range = RadToDeg(s.corrected_range_rad());
+    const double c_var = RadToDeg(RadToDeg(s.var_c_max_rad2));
+    const double c_error = std::sqrt(c_var + c_range * c_range);
     if (opt.common.format == Format::kJson)
       out += fmt::format(
           "{{\"code\":\"{}\",\"bias_b_min_deg\":{},\"bias_b_max_deg\":{},\"bias_b_range_deg\":{},\"var_b_max_deg2\":{},"
-          "\"error_deg\":{},\"paper\":{{\"bias_b_range_deg\":{},\"error_deg\":{}}},\"window_min_deg\":{},"
+          "\"error_deg\":{},\"corrected\":{{\"bias_b_min_deg\":{},\"bias_b_max_deg\":{},\"bias_b_range_deg\":{},"
+          "\"var_b_max_deg2\":{},\"error_deg\":{},\"refused\":{},\"calibration_seed\":{}}},"
+          "\"paper\":{{\"bias_b_range_deg\":{},\"error_deg\":{}}},\"window_min_deg\":{},"
           "\"window_max_deg\":{}}}\n",
           c.name, FormatJson(RadToDeg(s.bias_b_min_rad)), FormatJson(RadToDeg(s.bias_b_max_rad)), FormatJson(range),
-          FormatJson(var), FormatJson(error), kPaperBiasRange_deg, kPaperError_deg, FormatJson(RadToDeg(windows.front())),
+          FormatJson(var), FormatJson(error), FormatJson(RadToDeg(s.corrected_min_rad)),
+          FormatJson(RadToDeg(s.corrected_max_rad)), FormatJson(c_range), FormatJson(c_var), FormatJson(c_error), s.refused,
+          so.seed + 1, kPaperBiasRange_deg, kPaperError_deg, FormatJson(RadToDeg(windows.front())),
           FormatJson(RadToDeg(windows.back())));
     else
-      out += fmt::format("{:<6} {:>12} {:>12} {:>14} {:>14} {:>12}\n", c.name, TableNum(RadToDeg(s.bias_b_min_rad), kDegDecimals),
-                         TableNum(RadToDeg(s.bias_b_max_rad), kDegDecimals), TableNum(range, kDegDecimals),
-                         TableNum(var, kDeg2Decimals), TableNum(error, kDegDecimals));
+      out += fmt::format("{:<6} {:>12} {:>12} {:>14} {:>14} {:>12} {:>15} {:>15}\n", c.name,
+                         TableNum(RadToDeg(s.bias_b_min_rad), kDegDecimals), TableNum(RadToDeg(s.bias_b_max_rad), kDegDecimals),
+                         TableNum(range, kDegDecimals), TableNum(var, kDeg2Decimals), TableNum(error, kDegDecimals),
+                         TableNum(c_range, kDegDecimals), TableNum(c_error, kDegDecimals));
   }
   WriteStdout(out);
   if (finished < codes.size())

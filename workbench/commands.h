@@ -18,5 +18,6 @@ void RegisterMap(CLI::App& app);
 void RegisterOptimize(CLI::App& app);
 void RegisterTrack(CLI::App& app);
 void RegisterTune(CLI::App& app);
+void RegisterCalibrate(CLI::App& app);
 
 }  // namespace beams::cli

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   RegisterSimulate(app);
   RegisterDecode(app);
   RegisterStudy(app);
+  RegisterCalibrate(app);
   RegisterCodes(app);
   RegisterRender(app);
   RegisterScene(app);

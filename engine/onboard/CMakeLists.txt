@@ -3,8 +3,9 @@
 # simulator header can creep in; in-tree users include "engine/onboard/x.h", installed
 # users <beams/onboard/x.h> (docs/design.md "The onboard library").
 set(BEAMS_ONBOARD_HEADERS
-  capture.h code.h decoder.h ekf.h geometry.h least_squares.h total.h units.h)
+  calibration.h capture.h code.h decoder.h ekf.h geometry.h least_squares.h total.h units.h)
 add_library(beams_onboard STATIC
+  calibration.cpp
   capture.cpp
   code.cpp
   decoder.cpp

@@ -157,7 +157,7 @@ def test_triangulate_shape_errors_raise_value_error(beacons, bearings):
 # ---- simulate
 
 
-SIMULATE_FLOATS = ["true_deg", "phi_r_deg", "phi_f_deg", "phi_b_deg", "phi_w_deg", "error_deg", "window_deg",
+SIMULATE_FLOATS = ["true_deg", "phi_r_deg", "phi_f_deg", "phi_b_deg", "phi_c_deg", "phi_w_deg", "error_deg", "window_deg",
                    "distance_m"]
 
 

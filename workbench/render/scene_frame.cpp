@@ -14,7 +14,7 @@ std::vector<BearingObservation> AcceptedBearings(const SceneDef& scene, const Tu
     BearingObservation b;
     b.beacon = o.beacon;
     b.beacon_m = scene.beacons[static_cast<size_t>(o.beacon)].pos_m;
-    b.bearing_rad = o.detection.phi_b_rad;
+    b.bearing_rad = o.phi_c_rad;
     b.variance_rad2 = ObservationVariance_rad2(scene, o.beacon, o.truth.distance_m);
     out.push_back(b);
   }

@@ -254,7 +254,7 @@ void DrawRays(View& v, const Ctx& c) {
       for (const TurnRecord& rec : rf.turns)
         for (const Observation& o : rec.observations)
           if (o.status == ObservationStatus::kOk)
-            v.Line({pose.pos_m, pose.pos_m + 1.02 * o.truth.distance_m * Dir(pose.heading_rad + o.detection.phi_b_rad)},
+            v.Line({pose.pos_m, pose.pos_m + 1.02 * o.truth.distance_m * Dir(pose.heading_rad + o.phi_c_rad)},
                    BeaconColour(o.beacon), 1.0, kZRay, 0.0, false, 0.45);
     for (const Observation& o : last->observations) {
       const BeaconDef& b = s.beacons[static_cast<size_t>(o.beacon)];
@@ -262,7 +262,7 @@ void DrawRays(View& v, const Ctx& c) {
       v.Line({pose.pos_m, b.pos_m}, kTrueRay, 1.2 * c.m.s, kZRay, 7 * c.m.s);
       if (o.status == ObservationStatus::kMissed || o.status == ObservationStatus::kWrong) continue;
       const bool rejected = o.status == ObservationStatus::kRejected;
-      const Vector2d end = pose.pos_m + 1.04 * d * Dir(pose.heading_rad + o.detection.phi_b_rad);
+      const Vector2d end = pose.pos_m + 1.04 * d * Dir(pose.heading_rad + o.phi_c_rad);
       v.Line({pose.pos_m, end}, rejected ? kRejected : BeaconColour(o.beacon), 2.0 * c.m.s, kZRay + 0.0001,
              rejected ? 4 * c.m.s : 0.0);
     }
@@ -522,7 +522,7 @@ std::vector<Inset> ChooseInsets(const Ctx& c, double main_ppm) {
       for (const TurnRecord& rec : rf.turns) {
         const Observation& q = rec.observations[static_cast<size_t>(b)];
         if (q.status == ObservationStatus::kMissed) continue;
-        last_err_rad = WrapPi(q.detection.phi_b_rad - q.truth.bearing_rad);
+        last_err_rad = q.error_rad;
         err = std::max(err, std::abs(last_err_rad) * d);
       }
       const double half = std::clamp(std::max(4.0 * err, 0.003), 0.003, std::max(0.003, 0.8 * w));

@@ -1,0 +1,217 @@
+#include "calibration.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace beams {
+
+namespace {
+
+bool Finite(double v) { return std::isfinite(v); }
+
+// the slopes of the monotone piecewise cubic at every knot (Fritsch-Carlson: harmonic
+// means inside, a limited three-point formula at the ends, 0 at a local extremum).
+std::vector<double> PchipSlopes(const std::vector<CalibrationKnot>& k) {
+  const size_t n = k.size();
+  std::vector<double> m(n, 0.0);
+  if (n < 2) return m;
+  std::vector<double> h(n - 1), d(n - 1);
+  for (size_t i = 0; i + 1 < n; ++i) {
+    h[i] = k[i + 1].window_rad - k[i].window_rad;
+    d[i] = (k[i + 1].bias_rad - k[i].bias_rad) / h[i];
+  }
+  if (n == 2) {
+    m[0] = m[1] = d[0];
+    return m;
+  }
+  for (size_t i = 1; i + 1 < n; ++i) {
+    if (d[i - 1] * d[i] <= 0.0) continue;
+    const double w1 = 2.0 * h[i] + h[i - 1], w2 = h[i] + 2.0 * h[i - 1];
+    m[i] = (w1 + w2) / (w1 / d[i - 1] + w2 / d[i]);
+  }
+  auto end = [](double h0, double h1, double d0, double d1) {
+    double s = ((2.0 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
+    if (s * d0 <= 0.0) return 0.0;
+    if (d0 * d1 <= 0.0 && std::abs(s) > std::abs(3.0 * d0)) s = 3.0 * d0;
+    return s;
+  };
+  m[0] = end(h[0], h[1], d[0], d[1]);
+  m[n - 1] = end(h[n - 2], h[n - 3], d[n - 2], d[n - 3]);
+  return m;
+}
+
+}  // namespace
+
+const char* ToString(CorrectionStatus status) {
+  switch (status) {
+    case CorrectionStatus::kOk: return "ok";
+    case CorrectionStatus::kOutOfRange: return "out_of_range";
+    case CorrectionStatus::kUnknownCode: return "unknown_code";
+  }
+  return "unknown_code";
+}
+
+bool CodeCalibration::Validate(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = code + ": " + m;
+    return false;
+  };
+  if (bits.empty() || std::find(bits.begin(), bits.end(), 1) == bits.end())
+    return fail("bits: expected a code with at least one 1");
+  for (uint8_t b : bits)
+    if (b > 1) return fail("bits: expected 0 and 1 only");
+  if (knots.empty()) return fail("knots: expected at least one knot");
+  int direction = 0;
+  for (size_t i = 0; i < knots.size(); ++i) {
+    const CalibrationKnot& k = knots[i];
+    const std::string at = "knots[" + std::to_string(i) + "]";
+    if (!(Finite(k.window_rad) && k.window_rad > 0.0)) return fail(at + ".window: expected a positive window");
+    if (!Finite(k.bias_rad)) return fail(at + ".bias: expected a finite bias");
+    if (!(Finite(k.bias_sigma_rad) && k.bias_sigma_rad >= 0.0)) return fail(at + ".bias_sigma: expected >= 0");
+    if (!(Finite(k.sigma_rad) && k.sigma_rad >= 0.0)) return fail(at + ".sigma: expected >= 0");
+    if (k.samples < 1) return fail(at + ".samples: expected at least 1");
+    if (i == 0) continue;
+    if (!(k.window_rad > knots[i - 1].window_rad)) return fail(at + ".window: expected windows in increasing order");
+    const double step = k.bias_rad - knots[i - 1].bias_rad;
+    const int s = step > 0.0 ? 1 : (step < 0.0 ? -1 : 0);
+    if (s != 0 && direction != 0 && s != direction) return fail(at + ".bias: expected a monotone bias over the windows");
+    if (s != 0) direction = s;
+  }
+  if (!(Finite(window_min_rad) && window_min_rad > 0.0 && window_min_rad <= knots.front().window_rad))
+    return fail("window_min: expected a positive window at or below the first knot's");
+  if (!(Finite(window_max_rad) && window_max_rad >= knots.back().window_rad))
+    return fail("window_max: expected a window at or above the last knot's");
+  return true;
+}
+
+const CodeCalibration* Calibration::Find(const Code& code) const {
+  for (const CodeCalibration& c : codes)
+    if (SameInLoop(Code{c.code, c.bits}, code)) return &c;
+  return nullptr;
+}
+
+bool Calibration::Validate(std::string* why) const {
+  for (size_t i = 0; i < codes.size(); ++i) {
+    if (!codes[i].Validate(why)) return false;
+    for (size_t j = 0; j < i; ++j) {
+      if (SameInLoop(Code{codes[j].code, codes[j].bits}, Code{codes[i].code, codes[i].bits})) {
+        if (why) *why = codes[i].code + ": expected one table per code, " + codes[j].code + " is the same code";
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+BiasCorrectionResult Evaluate(const CodeCalibration& t, double window_rad) {
+  BiasCorrectionResult r;
+  if (!(window_rad >= t.window_min_rad && window_rad <= t.window_max_rad) || t.knots.empty()) {
+    r.status = CorrectionStatus::kOutOfRange;
+    return r;
+  }
+  r.status = CorrectionStatus::kOk;
+  const std::vector<CalibrationKnot>& k = t.knots;
+  // beyond the end knots: their value, the uncertainty grown by the end slope.
+  auto flat = [&](const CalibrationKnot& end, double slope) {
+    r.bias_rad = end.bias_rad;
+    r.bias_sigma_rad = end.bias_sigma_rad + std::abs(slope * (window_rad - end.window_rad));
+    r.sigma_rad = end.sigma_rad;
+  };
+  const std::vector<double> m = PchipSlopes(k);
+  if (window_rad <= k.front().window_rad) {
+    flat(k.front(), m.front());
+    return r;
+  }
+  if (window_rad >= k.back().window_rad) {
+    flat(k.back(), m.back());
+    return r;
+  }
+  const size_t i = static_cast<size_t>(
+      std::upper_bound(k.begin(), k.end(), window_rad, [](double w, const CalibrationKnot& q) { return w < q.window_rad; }) -
+      k.begin() - 1);
+  const double h = k[i + 1].window_rad - k[i].window_rad;
+  const double s = (window_rad - k[i].window_rad) / h;
+  const double s2 = s * s, s3 = s2 * s;
+  r.bias_rad = (2.0 * s3 - 3.0 * s2 + 1.0) * k[i].bias_rad + (s3 - 2.0 * s2 + s) * h * m[i] +
+               (-2.0 * s3 + 3.0 * s2) * k[i + 1].bias_rad + (s3 - s2) * h * m[i + 1];
+  r.bias_sigma_rad = (1.0 - s) * k[i].bias_sigma_rad + s * k[i + 1].bias_sigma_rad;
+  r.sigma_rad = (1.0 - s) * k[i].sigma_rad + s * k[i + 1].sigma_rad;
+  return r;
+}
+
+BiasCorrectionResult Correct(const Calibration& calibration, const Code& code, double window_rad) {
+  const CodeCalibration* t = calibration.Find(code);
+  if (t == nullptr) return BiasCorrectionResult{};
+  return Evaluate(*t, window_rad);
+}
+
+CodeCalibration FitCodeCalibration(const std::string& name, const std::vector<uint8_t>& bits,
+                                   std::vector<CalibrationPoint> points) {
+  CodeCalibration out;
+  out.code = name;
+  out.bits = bits;
+  std::erase_if(points, [](const CalibrationPoint& p) {
+    return p.samples < 2 || !Finite(p.window_rad) || !Finite(p.bias_rad) || !Finite(p.sigma_rad);
+  });
+  if (points.empty()) return out;
+  std::sort(points.begin(), points.end(),
+            [](const CalibrationPoint& a, const CalibrationPoint& b) { return a.window_rad < b.window_rad; });
+  // weights 1 / se^2 (a floor keeps an exact sample finite).
+  std::vector<double> w;
+  for (const CalibrationPoint& p : points) {
+    const double sd = std::max(p.sigma_rad, 1e-12);
+    w.push_back(static_cast<double>(p.samples) / (sd * sd));
+  }
+  double sw = 0.0, sx = 0.0, sy = 0.0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    sw += w[i];
+    sx += w[i] * points[i].window_rad;
+    sy += w[i] * points[i].bias_rad;
+  }
+  double cov = 0.0;
+  for (size_t i = 0; i < points.size(); ++i) cov += w[i] * (points[i].window_rad - sx / sw) * (points[i].bias_rad - sy / sw);
+  const double sign = cov < 0.0 ? -1.0 : 1.0;  // fit sign * bias non-decreasing
+  // pool adjacent violators.
+  struct Block {
+    double w = 0.0, wx = 0.0, wy = 0.0, n_sigma2 = 0.0;
+    int64_t samples = 0;
+    double y() const { return wy / w; }
+  };
+  std::vector<Block> blocks;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const CalibrationPoint& p = points[i];
+    Block b{w[i], w[i] * p.window_rad, w[i] * sign * p.bias_rad,
+            static_cast<double>(p.samples) * p.sigma_rad * p.sigma_rad, p.samples};
+    while (!blocks.empty() && blocks.back().y() >= b.y()) {
+      const Block& a = blocks.back();
+      b = Block{a.w + b.w, a.wx + b.wx, a.wy + b.wy, a.n_sigma2 + b.n_sigma2, a.samples + b.samples};
+      blocks.pop_back();
+    }
+    blocks.push_back(b);
+  }
+  for (const Block& b : blocks) {
+    CalibrationKnot k;
+    k.window_rad = b.wx / b.w;
+    k.bias_rad = sign * b.y();
+    k.bias_sigma_rad = 1.0 / std::sqrt(b.w);
+    k.sigma_rad = std::sqrt(b.n_sigma2 / static_cast<double>(b.samples));
+    k.samples = b.samples;
+    // two blocks at one window (equal means of Phi_w) are one knot.
+    if (!out.knots.empty() && !(k.window_rad > out.knots.back().window_rad)) {
+      CalibrationKnot& a = out.knots.back();
+      const double wa = 1.0 / (a.bias_sigma_rad * a.bias_sigma_rad), wb = b.w;
+      a.bias_rad = (wa * a.bias_rad + wb * k.bias_rad) / (wa + wb);
+      a.bias_sigma_rad = 1.0 / std::sqrt(wa + wb);
+      a.sigma_rad = std::sqrt((static_cast<double>(a.samples) * a.sigma_rad * a.sigma_rad + b.n_sigma2) /
+                              static_cast<double>(a.samples + b.samples));
+      a.samples += b.samples;
+      continue;
+    }
+    out.knots.push_back(k);
+  }
+  out.window_min_rad = std::max(1e-9, std::min(out.knots.front().window_rad, points.front().window_rad - 3.0 * points.front().window_sd_rad));
+  out.window_max_rad = std::max(out.knots.back().window_rad, points.back().window_rad + 3.0 * points.back().window_sd_rad);
+  return out;
+}
+
+}  // namespace beams
