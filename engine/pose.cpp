@@ -18,7 +18,16 @@ double ObservationVariance_rad2(const SceneDef& scene, int beacon, double distan
     if (HalfWindow_rad(scene.sensor, b.power_w, distance_m) <= 0.0) return INFINITY;
     return sigma * sigma;
   }
-  return BearingVariance_rad2(scene, beacon, distance_m);
+  const double v = BearingVariance_rad2(scene, beacon, distance_m);
+  if (scene.positioning.bias_correction != BiasCorrection::kCalibration || !std::isfinite(v)) return v;
+  // the correction c(Phi_w) moves with the window's edge noise: var(Phi_b - c(Phi_w)) =
+  // var(Phi_b) - 2 c' cov(Phi_b, Phi_w) + c'^2 var(Phi_w), cov = (sf^2 - sr^2) / 2.
+  const BeaconDef& b = scene.beacons[static_cast<size_t>(beacon)];
+  const double window = 2.0 * HalfWindow_rad(scene.sensor, b.power_w, distance_m);
+  const BiasCorrectionResult c = Correct(scene.sensor.calibration, b.code, window);
+  if (!c.ok()) return v;
+  const double sr = RiseSigma_rad(scene.sensor, window), sf = FallSigma_rad(scene.sensor, window);
+  return v - c.slope * (sf * sf - sr * sr) + c.slope * c.slope * (sr * sr + sf * sf);
 }
 
 std::vector<BearingObservation> PredictedObservations(const SceneDef& scene, const Pose2& pose) {

@@ -33,6 +33,7 @@ target_link_libraries(beams_repository_tests PRIVATE GTest::gtest_main beams_war
 gtest_discover_tests(beams_repository_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(beams_engine_tests
+  engine_calibrate_test.cpp
   engine_code_design_test.cpp
   engine_enum_names_test.cpp
   engine_grid_test.cpp

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <random>
 
+#include "engine/calibrate.h"
 #include "engine/optics.h"
 #include "engine/simulate.h"
 #include "engine/statistics.h"
@@ -226,19 +227,8 @@ Coverage MeasureCoverage(SceneDef scene, const Pose2& pose, int turns) {
   return c;
 }
 
-// the default receiver with its default variance model ("auto": exact) and bias correction
-// ("model"): at five poses over the EUROBOT table and one in a hall 4-5.5 m from its
-// beacons, 1500 turns each, the ellipses and heading intervals hold the truth as often as
-// they say, within 0.04 (k = 1) and 0.03 (k = 2); 1500 turns alone move a share by about
-// 0.013 (1 sigma of a binomial at 0.393). The beacon clocks differ by tens of ppm, as in
-// scenes/eurobot.json (equal clocks lock the code phases: at (0.4, 1.6) the k = 1 share is
-// then 0.455 with seed 1, docs/positioning.md "Coverage"). Not yet held: (2.7, 1.8, 120 deg),
-// where the k = 2 ellipse holds 0.829 (docs/positioning.md).
-TEST(Pose, EllipsesAndHeadingIntervalsHoldTheTruthAsOftenAsTheySay) {
-  constexpr int kTurns = 1500;
-  constexpr double kEllipse[2] = {0.393469, 0.864665};
-  constexpr double kHeading[2] = {0.682689, 0.954500};
-  constexpr double kTolerance[2] = {0.04, 0.03};
+// the poses of the coverage tests: five over the EUROBOT table, one in an 8 x 5 m hall.
+std::vector<std::pair<SceneDef, Pose2>> CoverageCases() {
   SceneDef hall = DefaultScene();
   hall.table = {8.0, 5.0};
   hall.beacons = {hall.beacons[0], hall.beacons[1], hall.beacons[2], hall.beacons[0]};
@@ -251,19 +241,53 @@ TEST(Pose, EllipsesAndHeadingIntervalsHoldTheTruthAsOftenAsTheySay) {
   const double drift_ppm[4] = {0.0, 20.0, -30.0, 46.0};
   for (SceneDef* scene : {&table, &hall})
     for (size_t b = 0; b < scene->beacons.size(); ++b) scene->beacons[b].drift_ppm = drift_ppm[b];
-  const std::pair<SceneDef, Pose2> cases[] = {
-      {table, MakePose(1.0, 0.7, DegToRad(30.0))},  {table, MakePose(0.4, 1.6, DegToRad(-60.0))},
-      {table, MakePose(1.5, 1.0, DegToRad(90.0))},  {table, MakePose(2.6, 0.3, DegToRad(200.0))},
-      {hall, MakePose(4.5, 2.0, DegToRad(10.0))}};
-  for (const auto& [scene, pose] : cases) {
-    const Coverage c = MeasureCoverage(scene, pose, kTurns);
-    std::printf("(%.1f, %.1f): %d turns, ellipse %.3f %.3f, heading %.3f %.3f\n", pose.pos_m.x(), pose.pos_m.y(),
-                c.turns, c.ellipse[0], c.ellipse[1], c.heading[0], c.heading[1]);
-    EXPECT_GE(c.turns, kTurns * 95 / 100);
-    for (int k = 0; k < 2; ++k) {
-      EXPECT_NEAR(c.ellipse[k], kEllipse[k], kTolerance[k]) << "k = " << k + 1 << " at " << pose.pos_m.transpose();
-      EXPECT_NEAR(c.heading[k], kHeading[k], kTolerance[k]) << "k = " << k + 1 << " at " << pose.pos_m.transpose();
-    }
+  return {{table, MakePose(1.0, 0.7, DegToRad(30.0))},  {table, MakePose(0.4, 1.6, DegToRad(-60.0))},
+          {table, MakePose(1.5, 1.0, DegToRad(90.0))},  {table, MakePose(2.6, 0.3, DegToRad(200.0))},
+          {hall, MakePose(4.5, 2.0, DegToRad(10.0))}};
+}
+
+constexpr int kCoverageTurns = 1500;
+constexpr double kEllipse[2] = {0.393469, 0.864665};
+constexpr double kHeading[2] = {0.682689, 0.954500};
+constexpr double kCoverageTolerance[2] = {0.04, 0.03};
+
+void ExpectCoverage(const SceneDef& scene, const Pose2& pose) {
+  const Coverage c = MeasureCoverage(scene, pose, kCoverageTurns);
+  std::printf("(%.1f, %.1f): %d turns, ellipse %.3f %.3f, heading %.3f %.3f\n", pose.pos_m.x(), pose.pos_m.y(), c.turns,
+              c.ellipse[0], c.ellipse[1], c.heading[0], c.heading[1]);
+  EXPECT_GE(c.turns, kCoverageTurns * 95 / 100);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_NEAR(c.ellipse[k], kEllipse[k], kCoverageTolerance[k]) << "k = " << k + 1 << " at " << pose.pos_m.transpose();
+    EXPECT_NEAR(c.heading[k], kHeading[k], kCoverageTolerance[k]) << "k = " << k + 1 << " at " << pose.pos_m.transpose();
+  }
+}
+
+// the default receiver with its default variance model ("auto": exact) and bias correction
+// ("model"): at five poses over the EUROBOT table and one in a hall 4-5.5 m from its
+// beacons, 1500 turns each, the ellipses and heading intervals hold the truth as often as
+// they say, within 0.04 (k = 1) and 0.03 (k = 2); 1500 turns alone move a share by about
+// 0.013 (1 sigma of a binomial at 0.393). The beacon clocks differ by tens of ppm, as in
+// scenes/eurobot.json (equal clocks lock the code phases: at (0.4, 1.6) the k = 1 share is
+// then 0.455 with seed 1, docs/positioning.md "Coverage"). Not yet held: (2.7, 1.8, 120 deg),
+// where the k = 2 ellipse holds 0.829 (docs/positioning.md).
+TEST(Pose, EllipsesAndHeadingIntervalsHoldTheTruthAsOftenAsTheySay) {
+  for (const auto& [scene, pose] : CoverageCases()) ExpectCoverage(scene, pose);
+}
+
+// the same poses with the bearings corrected by a calibration (positioning.bias_correction
+// "calibration", docs/positioning.md "Calibration") fitted by the protocol of `beams
+// calibrate` on another seed than the runs: its bias left (the fit's uncertainty) enters the
+// covariance, and the coverage stays within the same tolerances.
+TEST(Pose, CalibratedBearingsKeepTheCoverage) {
+  CalibrateOptions options;
+  options.turns = 1000;
+  options.seed = 77;
+  for (auto [scene, pose] : CoverageCases()) {
+    const CalibrateResult fit = CalibrateScene(scene, options);
+    ASSERT_TRUE(fit.ok) << fit.message;
+    scene.sensor.calibration = fit.calibration;
+    scene.positioning.bias_correction = BiasCorrection::kCalibration;
+    ExpectCoverage(scene, pose);
   }
 }
 

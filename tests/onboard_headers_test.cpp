@@ -5,6 +5,7 @@
 
 #include <sstream>
 
+#include "calibration.h"
 #include "capture.h"
 #include "code.h"
 #include "decoder.h"
@@ -33,6 +34,7 @@ TEST(OnboardHeaders, EachHeaderIsUsableAlone) {
   EXPECT_EQ(Total({Eigen::Vector2d(0, 0), Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 0)}, {0.0, 1.0, 2.0}).status,
             TotalStatus::kCoincidentBeacons);
   EXPECT_EQ(RadToDeg(kPi), 180.0);
+  EXPECT_EQ(Correct(Calibration{}, Code{"C1", {1, 0}}, 0.1).status, CorrectionStatus::kUnknownCode);
 }
 
 }  // namespace

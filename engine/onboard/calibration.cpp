@@ -134,6 +134,8 @@ BiasCorrectionResult Evaluate(const CodeCalibration& t, double window_rad) {
   const double s2 = s * s, s3 = s2 * s;
   r.bias_rad = (2.0 * s3 - 3.0 * s2 + 1.0) * k[i].bias_rad + (s3 - 2.0 * s2 + s) * h * m[i] +
                (-2.0 * s3 + 3.0 * s2) * k[i + 1].bias_rad + (s3 - s2) * h * m[i + 1];
+  r.slope = ((6.0 * s2 - 6.0 * s) * (k[i].bias_rad - k[i + 1].bias_rad)) / h + (3.0 * s2 - 4.0 * s + 1.0) * m[i] +
+            (3.0 * s2 - 2.0 * s) * m[i + 1];
   r.bias_sigma_rad = (1.0 - s) * k[i].bias_sigma_rad + s * k[i + 1].bias_sigma_rad;
   r.sigma_rad = (1.0 - s) * k[i].sigma_rad + s * k[i + 1].sigma_rad;
   return r;
@@ -173,41 +175,42 @@ CodeCalibration FitCodeCalibration(const std::string& name, const std::vector<ui
   const double sign = cov < 0.0 ? -1.0 : 1.0;  // fit sign * bias non-decreasing
   // pool adjacent violators.
   struct Block {
-    double w = 0.0, wx = 0.0, wy = 0.0, n_sigma2 = 0.0;
+    double w = 0.0, wy = 0.0, n_sigma2 = 0.0;
     int64_t samples = 0;
+    double first_x = 0.0, last_x = 0.0;  // the windows of its first and last point
     double y() const { return wy / w; }
   };
   std::vector<Block> blocks;
   for (size_t i = 0; i < points.size(); ++i) {
     const CalibrationPoint& p = points[i];
-    Block b{w[i], w[i] * p.window_rad, w[i] * sign * p.bias_rad,
-            static_cast<double>(p.samples) * p.sigma_rad * p.sigma_rad, p.samples};
+    Block b{w[i], w[i] * sign * p.bias_rad, static_cast<double>(p.samples) * p.sigma_rad * p.sigma_rad, p.samples,
+            p.window_rad, p.window_rad};
     while (!blocks.empty() && blocks.back().y() >= b.y()) {
       const Block& a = blocks.back();
-      b = Block{a.w + b.w, a.wx + b.wx, a.wy + b.wy, a.n_sigma2 + b.n_sigma2, a.samples + b.samples};
+      b = Block{a.w + b.w, a.wy + b.wy, a.n_sigma2 + b.n_sigma2, a.samples + b.samples, a.first_x, b.last_x};
       blocks.pop_back();
     }
     blocks.push_back(b);
   }
+  // a block is flat from its first point's window to its last's: a knot at each end (one
+  // when they coincide), both with the block's mean and standard error.
   for (const Block& b : blocks) {
     CalibrationKnot k;
-    k.window_rad = b.wx / b.w;
     k.bias_rad = sign * b.y();
     k.bias_sigma_rad = 1.0 / std::sqrt(b.w);
     k.sigma_rad = std::sqrt(b.n_sigma2 / static_cast<double>(b.samples));
-    k.samples = b.samples;
-    // two blocks at one window (equal means of Phi_w) are one knot.
-    if (!out.knots.empty() && !(k.window_rad > out.knots.back().window_rad)) {
-      CalibrationKnot& a = out.knots.back();
-      const double wa = 1.0 / (a.bias_sigma_rad * a.bias_sigma_rad), wb = b.w;
-      a.bias_rad = (wa * a.bias_rad + wb * k.bias_rad) / (wa + wb);
-      a.bias_sigma_rad = 1.0 / std::sqrt(wa + wb);
-      a.sigma_rad = std::sqrt((static_cast<double>(a.samples) * a.sigma_rad * a.sigma_rad + b.n_sigma2) /
-                              static_cast<double>(a.samples + b.samples));
-      a.samples += b.samples;
-      continue;
+    const bool two = b.last_x > b.first_x;
+    k.samples = two ? b.samples / 2 : b.samples;
+    // a window equal to the last knot's (equal means of Phi_w) adds no knot.
+    auto add = [&](double window_rad) {
+      k.window_rad = window_rad;
+      if (out.knots.empty() || window_rad > out.knots.back().window_rad) out.knots.push_back(k);
+    };
+    add(b.first_x);
+    if (two) {
+      k.samples = b.samples - b.samples / 2;
+      add(b.last_x);
     }
-    out.knots.push_back(k);
   }
   out.window_min_rad = std::max(1e-9, std::min(out.knots.front().window_rad, points.front().window_rad - 3.0 * points.front().window_sd_rad));
   out.window_max_rad = std::max(out.knots.back().window_rad, points.back().window_rad + 3.0 * points.back().window_sd_rad);

@@ -56,6 +56,7 @@ struct BiasCorrectionResult {
   double bias_rad = 0.0;        // subtract from Phi_b (0 unless ok)
   double bias_sigma_rad = 0.0;  // uncertainty of that bias (the bias left after correction)
   double sigma_rad = 0.0;       // the bearing's spread at this window
+  double slope = 0.0;           // d bias / d window there (0 beyond the end knots)
   bool ok() const { return status == CorrectionStatus::kOk; }
 };
 
