@@ -60,6 +60,7 @@ target_link_libraries(beams_engine_tests PRIVATE beams::engine GTest::gtest_main
 gtest_discover_tests(beams_engine_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(beams_cli_tests
+  workbench_calibrate_cli_test.cpp
   workbench_cli_contract_test.cpp
   workbench_cli_test.cpp
   workbench_determinism_test.cpp

@@ -145,6 +145,15 @@ const std::vector<Case>& Table() {
       {"study", How::kPlain, {"study", "curves", "--from", "0", "-o", "@"}, 2, {"--from/--to: expected 0 < from <= to < 180 deg, found 0"}},
       {"study", How::kInterrupt, {"study", "accuracy", "--windows", "100", "--turns", "200000", "--threads", "1"}, 130,
        {"interrupted", "codes finished"}, "accuracy over the working range"},
+      // calibrate
+      {"calibrate", How::kPlain, {"calibrate", kScene, "--turns", "20", "-o", "@/cal.json"}, 0, {"wrote @/cal.json"}, "knots",
+       "@/cal.json"},
+      {"calibrate", How::kPlain, {"calibrate", kScene, "--turns", "20", "-o", "/dev/full"}, 1, {"/dev/full: write failed"}},
+      {"calibrate", How::kPlain, {"calibrate", "@/in.bad.json", "-o", "@/cal.json"}, 2, kBadSceneMessage, "", "@/cal.json"},
+      {"calibrate", How::kPlain, {"calibrate", kScene, "--capture", "@/in.edges.csv", "-o", "@/cal.json"}, 2,
+       {"--true-deg: expected one per --capture (1 captures), found 0"}, "", "@/cal.json"},
+      {"calibrate", How::kInterrupt, {"calibrate", kScene, "--turns", "3000000", "--threads", "1", "-o", "@/cal.json"}, 130,
+       {"interrupted", "window steps done", "@/cal.json was not written"}, "", "@/cal.json"},
       // render
       {"render", How::kPlain, {"render", kScene, "-o", "@/scene.png", "--size", "320x240", "--turns", "1"}, 0, {}, "", "@/scene.png"},
       {"render", How::kPlain, {"render", kScene, "-o", "/dev/full", "--size", "320x240", "--turns", "1"}, 1, {"/dev/full"}},

@@ -40,14 +40,19 @@ TEST(SimulateCli, JsonLinesHaveTheDocumentedFields) {
   for (const std::string& line : lines) {
     const nlohmann::json j = nlohmann::json::parse(line);
     for (const char* key : {"turn", "robot", "beacon", "status", "true_deg", "phi_r_deg", "phi_f_deg", "phi_b_deg",
-                            "phi_w_deg", "error_deg"})
+                            "phi_c_deg", "phi_w_deg", "error_deg"})
       EXPECT_TRUE(j.contains(key)) << key << " in " << line;
     EXPECT_EQ(j["status"], "ok");
     // Phi_b is the middle of Phi_r and Phi_f, Phi_w their difference (eqs. 7, 23).
     const double r_deg = j["phi_r_deg"], f_deg = j["phi_f_deg"];
     EXPECT_NEAR(j["phi_b_deg"].get<double>(), (r_deg + f_deg) / 2, 1e-6);
     EXPECT_NEAR(j["phi_w_deg"].get<double>(), f_deg - r_deg, 1e-6);
-    EXPECT_NEAR(j["error_deg"].get<double>(), j["phi_b_deg"].get<double>() - j["true_deg"].get<double>(), 1e-6);
+    // the scene names the default receiver's calibration: the pose uses phi_c, Phi_b less
+    // the AGC's bias at the window, 0.1-0.4 deg over the working range (docs/model.md).
+    EXPECT_NEAR(j["error_deg"].get<double>(), j["phi_c_deg"].get<double>() - j["true_deg"].get<double>(), 1e-6);
+    const double bias_deg = j["phi_b_deg"].get<double>() - j["phi_c_deg"].get<double>();
+    EXPECT_GT(bias_deg, 0.1);
+    EXPECT_LT(bias_deg, 0.4);
   }
 }
 
@@ -91,7 +96,7 @@ TEST(SimulateCli, TableColumnsHaveTheirUnitsDecimalsJsonFullPrecision) {
   testing::CliResult r = RunBeams({"simulate", kScene, "--turns", "3"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto cols = Columns(r.out);
-  for (const char* deg : {"true_deg", "phi_r_deg", "phi_f_deg", "phi_b_deg", "phi_w_deg", "error_deg"}) {
+  for (const char* deg : {"true_deg", "phi_r_deg", "phi_f_deg", "phi_b_deg", "phi_c_deg", "phi_w_deg", "error_deg"}) {
     ASSERT_EQ(cols[deg].size(), 9u) << deg << " (a unit in every header)";
     ExpectDecimals(cols[deg], 4, deg);
   }

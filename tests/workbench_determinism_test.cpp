@@ -42,11 +42,13 @@ uint64_t Fnv1a(const std::string& text) {
 // for c in sys.stdin.buffer.read(): h=((h^c)*0x100000001b3)%2**64
 // print(hex(h))"` and say why in the commit. History: 0x984d9cd4fce809c0 until the physical
 // range limit, the default clock drifts of scenes/eurobot.json and the sweep's horizon fix
-// (docs/model.md "A physical range limit").
+// (docs/model.md "A physical range limit"); 0x52ed19db9a1c96a1 until the scene named its
+// calibration (docs/positioning.md "Calibration"): the output gained phi_c_deg and error_deg
+// became the error of the corrected bearing, every other field unchanged.
 TEST(Determinism, SimulatePinnedHash) {
   const auto r = RunBeams({"simulate", kScene, "--turns", "300", "--seed", "1", "--format", "json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(Fnv1a(r.out), 0x52ed19db9a1c96a1ull) << "the output of a seeded run changed (see the comment above)";
+  EXPECT_EQ(Fnv1a(r.out), 0xf3aff58c20384158ull) << "the output of a seeded run changed (see the comment above)";
 }
 
 TEST(Determinism, StudyTable2OneAndTwoThreads) {
