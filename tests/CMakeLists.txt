@@ -34,6 +34,7 @@ target_link_libraries(beams_repository_tests PRIVATE GTest::gtest_main beams_war
 gtest_discover_tests(beams_repository_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(beams_engine_tests
+  engine_calibrate_test.cpp
   engine_code_design_test.cpp
   engine_enum_names_test.cpp
   engine_grid_test.cpp
@@ -60,6 +61,7 @@ target_link_libraries(beams_engine_tests PRIVATE beams::engine GTest::gtest_main
 gtest_discover_tests(beams_engine_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(beams_cli_tests
+  workbench_calibrate_cli_test.cpp
   workbench_cli_common_test.cpp
   workbench_cli_contract_test.cpp
   workbench_cli_test.cpp
