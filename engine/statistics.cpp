@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -208,12 +209,23 @@ double NaturalVarianceB_rad2(const SensorDef& sensor, double window_rad) {
 }
 
 CodeVarianceTable::CodeVarianceTable(const Code& code, double min_burst_bits, const CodeVarianceTableOptions& options)
-    : step_bits_(options.step_bits), length_bits_(static_cast<double>(code.bits.size())) {
-  const int samples = static_cast<int>(std::ceil(3.0 * length_bits_ / step_bits_));
-  var_bits2_.resize(static_cast<size_t>(samples) + 1);
-  // in bit units: a bit of 1 s at 1 rad/s.
-  for (int k = 0; k <= samples; ++k)
-    var_bits2_[static_cast<size_t>(k)] = ExactPhaseAveragedMoments(code, 1.0, 1.0, k * step_bits_, min_burst_bits).var_b_rad2;
+    : code_(code),
+      min_burst_bits_(min_burst_bits),
+      step_bits_(options.step_bits),
+      length_bits_(static_cast<double>(code.bits.size())) {
+  points_ = static_cast<size_t>(std::ceil(3.0 * length_bits_ / step_bits_)) + 1;
+  var_bits2_ = std::make_unique<std::atomic<double>[]>(points_);
+  for (size_t k = 0; k < points_; ++k) var_bits2_[k].store(std::numeric_limits<double>::quiet_NaN(), std::memory_order_relaxed);
+}
+
+double CodeVarianceTable::At(size_t k) const {
+  double v = var_bits2_[k].load(std::memory_order_relaxed);
+  if (std::isnan(v)) {
+    // in bit units: a bit of 1 s at 1 rad/s.
+    v = ExactPhaseAveragedMoments(code_, 1.0, 1.0, static_cast<int>(k) * step_bits_, min_burst_bits_).var_b_rad2;
+    var_bits2_[k].store(v, std::memory_order_relaxed);
+  }
+  return v;
 }
 
 double CodeVarianceTable::Variance_bits2(double window_bits) const {
@@ -221,9 +233,10 @@ double CodeVarianceTable::Variance_bits2(double window_bits) const {
   // periodic beyond two code lengths.
   if (w > 3.0 * length_bits_) w -= length_bits_ * std::floor((w - 2.0 * length_bits_) / length_bits_);
   const double x = w / step_bits_;
-  const size_t k = std::min(static_cast<size_t>(x), var_bits2_.size() - 2);
+  const size_t k = std::min(static_cast<size_t>(x), points_ - 2);
   const double f = x - static_cast<double>(k);
-  return var_bits2_[k] + f * (var_bits2_[k + 1] - var_bits2_[k]);
+  const double v0 = At(k);
+  return v0 + f * (At(k + 1) - v0);
 }
 
 const CodeVarianceTable& SharedCodeVarianceTable(const Code& code, const SensorDef& sensor) {

@@ -5,7 +5,9 @@
 // edges.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -93,6 +95,8 @@ double NaturalVarianceB_rad2(const SensorDef& sensor, double window_rad);
 // two code lengths on, the first and the last visible burst no longer interact and the
 // variance is periodic in the window (period: the code length), so the grid spans three.
 // The mean error of Phi_b is 0 at every window (checked), so the variance is all it takes.
+// Each grid point is computed on first use (a run sees a few windows of the grid) and kept;
+// the same value whichever thread computes it first.
 struct CodeVarianceTableOptions {
   double step_bits = 1.0 / 64.0;  // window grid, > 0
 };
@@ -101,13 +105,18 @@ class CodeVarianceTable {
  public:
   CodeVarianceTable(const Code& code, double min_burst_bits, const CodeVarianceTableOptions& options = {});
 
-  // the variance at any window >= 0 (0 below the shortest visible burst).
+  // the variance at any window >= 0 (0 below the shortest visible burst); thread safe.
   double Variance_bits2(double window_bits) const;
 
  private:
+  double At(size_t k) const;  // grid point k, computed on first use
+
+  Code code_;
+  double min_burst_bits_ = 0.0;
   double step_bits_ = 0.0;
   double length_bits_ = 0.0;
-  std::vector<double> var_bits2_;  // at k * step, k = 0 .. 3 lengths / step
+  size_t points_ = 0;  // k = 0 .. 3 lengths / step
+  std::unique_ptr<std::atomic<double>[]> var_bits2_;  // at k * step; NaN until computed
 };
 
 // the table of a code under the sensor's receiver (AND hypothesis on: min_burst_fraction

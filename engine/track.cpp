@@ -1,6 +1,7 @@
 #include "engine/track.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <cstdio>
@@ -35,10 +36,40 @@ double Variance(const SceneDef& scene, int beacon, double distance_m) {
   const double v = ObservationVariance_rad2(scene, beacon, distance_m);
   return std::isfinite(v) ? v : ObservationVariance_rad2(scene, beacon, 0.0);
 }
-double FlooredVariance(const SceneDef& scene, int beacon, double distance_m) {
-  const double floor = scene.tracking.ekf.bearing_sigma_floor_rad;
-  return Variance(scene, beacon, distance_m) + floor * floor;
-}
+
+// Variance of the last few distances of each beacon, kept: a turn asks for the same ones
+// several times (each assignment tried, the half diagonal without a guess), and the exact
+// model's quadrature is the tracker's largest cost. The same numbers, computed once.
+class VarianceMemo {
+ public:
+  explicit VarianceMemo(const SceneDef& scene) : scene_(scene), beacons_(scene.beacons.size()) {}
+
+  double Variance(int beacon, double distance_m) {
+    Kept& k = beacons_[static_cast<size_t>(beacon)];
+    for (int i = 0; i < k.used; ++i)
+      if (k.distance_m[static_cast<size_t>(i)] == distance_m) return k.variance_rad2[static_cast<size_t>(i)];
+    const double v = beams::Variance(scene_, beacon, distance_m);
+    k.distance_m[k.next] = distance_m;
+    k.variance_rad2[k.next] = v;
+    k.next = (k.next + 1) % kKept;
+    k.used = std::min(k.used + 1, static_cast<int>(kKept));
+    return v;
+  }
+  double FlooredVariance(int beacon, double distance_m) {
+    const double floor = scene_.tracking.ekf.bearing_sigma_floor_rad;
+    return Variance(beacon, distance_m) + floor * floor;
+  }
+
+ private:
+  static constexpr size_t kKept = 8;
+  struct Kept {
+    std::array<double, kKept> distance_m{}, variance_rad2{};
+    size_t next = 0;
+    int used = 0;
+  };
+  const SceneDef& scene_;
+  std::vector<Kept> beacons_;
+};
 
 // squared errors, accumulated.
 struct ErrorSums {
@@ -68,7 +99,8 @@ class RobotTracker {
         odometry_(scene, robot, trajectory_, duration_s + 3.0 * scene.sensor.turn_s()),
         ekf_(scene.robots[static_cast<size_t>(robot)].odometry, scene.tracking.ekf),
         options_(PoseOptionsFrom(scene)),
-        consistency_(options_) {
+        consistency_(options_),
+        variances_(scene) {
     consistency_.reject_outliers = false;
     // a EUROBOT robot starts at a known pose in its starting area.
     const EkfOptions& e = ekf_.options();
@@ -182,7 +214,7 @@ class RobotTracker {
     const OdometryDef& odo = scene_.robots[static_cast<size_t>(robot_)].odometry;
     for (size_t i = 0; i < obs->size(); ++i) {
       BearingObservation& o = (*obs)[i];
-      o.variance_rad2 = FlooredVariance(scene_, o.beacon, guess ? (o.beacon_m - guess->pos_m).norm() : nominal);
+      o.variance_rad2 = variances_.FlooredVariance(o.beacon, guess ? (o.beacon_m - guess->pos_m).norm() : nominal);
       if (relative) o.variance_rad2 += IncrementCovariance(odo, (*relative)[i])(2, 2);
     }
     return EstimatePose(*obs, options);
@@ -396,7 +428,7 @@ class RobotTracker {
       if (!reported && b.time_s > t->time_s) report();
       Advance(b.time_s);
       const Eigen::Vector2d& beacon = scene_.beacons[static_cast<size_t>(b.beacon)].pos_m;
-      const double variance = Variance(scene_, b.beacon, (beacon - ekf_.state().head<2>()).norm());
+      const double variance = variances_.Variance(b.beacon, (beacon - ekf_.state().head<2>()).norm());
       b.used[static_cast<size_t>(TrackMethod::kEkf)] = ekf_.Update(beacon, b.bearing_rad, variance) == EkfUpdate::kAccepted;
     }
     if (!reported) report();
@@ -455,6 +487,7 @@ class RobotTracker {
   PoseEkf ekf_;
   PoseOptions options_;
   PoseOptions consistency_;       // options_ without the outlier rejection (raw's assignments)
+  mutable VarianceMemo variances_;  // a cache: Solve stays const
   double ekf_time_s_ = 0.0;
   PoseEstimate compensated_;      // the last compensated fix that was ok (the start pose
   double compensated_time_s_ = 0.0;  // at first) and its instant: the prior, with odometry
