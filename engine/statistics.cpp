@@ -135,7 +135,8 @@ WindowMoments ExactPhaseAveragedMoments(const Code& code, double bit_s, double o
   std::vector<double> cuts = {0.0, length};
   for (int64_t k = 0; k <= bursts.length(); ++k) {
     for (double c : {0.0, -w, -m, m - w}) {
-      const double x = std::fmod(static_cast<double>(k) + c, length);
+      const double at = static_cast<double>(k) + c;
+      const double x = std::abs(at) < length ? at : std::fmod(at, length);  // fmod's value
       cuts.push_back(x < 0.0 ? x + length : x);
     }
   }
@@ -214,6 +215,9 @@ CodeVarianceTable::CodeVarianceTable(const Code& code, double min_burst_bits, co
       step_bits_(options.step_bits),
       length_bits_(static_cast<double>(code.bits.size())) {
   points_ = static_cast<size_t>(std::ceil(3.0 * length_bits_ / step_bits_)) + 1;
+  // a step of a power of two: multiplying by its inverse is exact, the same as dividing.
+  int exponent = 0;
+  if (std::frexp(step_bits_, &exponent) == 0.5) inverse_step_ = 1.0 / step_bits_;
   var_bits2_ = std::make_unique<std::atomic<double>[]>(points_);
   for (size_t k = 0; k < points_; ++k) var_bits2_[k].store(std::numeric_limits<double>::quiet_NaN(), std::memory_order_relaxed);
 }
@@ -232,7 +236,7 @@ double CodeVarianceTable::Variance_bits2(double window_bits) const {
   double w = std::max(0.0, window_bits);
   // periodic beyond two code lengths.
   if (w > 3.0 * length_bits_) w -= length_bits_ * std::floor((w - 2.0 * length_bits_) / length_bits_);
-  const double x = w / step_bits_;
+  const double x = inverse_step_ > 0.0 ? w * inverse_step_ : w / step_bits_;
   const size_t k = std::min(static_cast<size_t>(x), points_ - 2);
   const double f = x - static_cast<double>(k);
   const double v0 = At(k);

@@ -114,6 +114,7 @@ class CodeVarianceTable {
   Code code_;
   double min_burst_bits_ = 0.0;
   double step_bits_ = 0.0;
+  double inverse_step_ = 0.0;  // 1 / step when exact (a power of two), else 0
   double length_bits_ = 0.0;
   size_t points_ = 0;  // k = 0 .. 3 lengths / step
   std::unique_ptr<std::atomic<double>[]> var_bits2_;  // at k * step; NaN until computed

@@ -17,9 +17,10 @@ constexpr double SToUs(double s) { return s * 1e6; }
 constexpr double MwToW(double mw) { return mw * 1e-3; }
 constexpr double Mm2ToM2(double mm2) { return mm2 * 1e-6; }
 
-// wrap an angle to [0, 2pi).
+// wrap an angle to [0, 2pi). fmod(a, 2 pi) is a itself for |a| < 2 pi: the library call
+// only for the others.
 inline double WrapTwoPi(double a) {
-  double w = std::fmod(a, kTwoPi);
+  double w = std::abs(a) < kTwoPi ? a : std::fmod(a, kTwoPi);
   if (w < 0) w += kTwoPi;
   if (w >= kTwoPi) w = 0.0;
   return w;
