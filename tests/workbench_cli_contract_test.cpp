@@ -169,8 +169,9 @@ const std::vector<Case>& Table() {
       {"render", How::kPlain, {"render", kScene, "-o", "/dev/full", "--size", "320x240", "--turns", "1"}, 1, {"/dev/full"}},
       {"render", How::kPlain, {"render", "@/in.bad.json", "-o", "@/scene.png"}, 2, kBadSceneMessage, "", "@/scene.png"},
       {"render", How::kPlain, {"render", kScene, "-o", "@/scene.png", "--size", "319x240"}, 2, {"--size", "319x240"}, "", "@/scene.png"},
-      // the heatmap of a 1 mm grid: 6 million cells.
-      {"render", How::kInterrupt, {"render", "@/in.fine.json", "-o", "@/scene.png", "--size", "320x240", "--layers", "+heatmap"}, 130,
+      // 100000 turns, the heatmap of a 1 mm grid (6 million cells), 44 million pixels.
+      {"render", How::kInterrupt, {"render", "@/in.fine.json", "-o", "@/scene.png", "--size", "8000x5500", "--turns", "100000",
+                                   "--layers", "+heatmap"}, 130,
        {"interrupted; no partial output file was left"}, "", "@/scene.png"},
       // snapshot
       {"snapshot", How::kPlain, {"snapshot", "compare", "@/in.a.png", "@/in.a.png"}, 0, {}},
