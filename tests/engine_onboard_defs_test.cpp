@@ -30,6 +30,25 @@ TEST(OnboardDefs, DecoderOfAScene) {
   EXPECT_TRUE(d.Validate(&why)) << why;
 }
 
+TEST(OnboardDefs, TheBitGridOfAScene) {
+  SceneDef s = DefaultScene();
+  s.sensor.grid_sigmas = 4.0;
+  s.sensor.noise.edge_rise_jitter_s = 0.8e-6;
+  s.sensor.noise.edge_fall_jitter_s = 0.4e-6;
+  s.beacons[1].drift_ppm = -45.0;
+  s.beacons[2].drift_ppm = 20.0;
+  DecoderDef d = MakeDecoderDef(s);
+  EXPECT_EQ(d.grid_sigmas, 4.0);
+  EXPECT_DOUBLE_EQ(d.rise_jitter_ticks, 0.5);  // 0.8 us at 625 kHz
+  EXPECT_DOUBLE_EQ(d.fall_jitter_ticks, 0.25);
+  EXPECT_EQ(d.clock_drift_ppm, 45.0) << "the largest clock error of the beacons";
+  // a receiver without edge jitter: the latch alone.
+  s.sensor.receiver.edge_jitter = false;
+  d = MakeDecoderDef(s);
+  EXPECT_EQ(d.rise_jitter_ticks, 0.0);
+  EXPECT_EQ(d.fall_jitter_ticks, 0.0);
+}
+
 TEST(OnboardDefs, CaptureHeaderOfASensor) {
   SensorDef sensor;
   sensor.timer_hz = 1e6;

@@ -65,7 +65,7 @@ TEST(Scene, TheEurobotFileMatchesTheBuiltInDefault) {
 const char* kEveryField = R"({"name": "every", "description": "one line", "seed": 42,
   "table": {"width_m": 2.5, "height_m": 1.5},
   "sensor": {"timer_hz": 500000, "steps_per_turn": 50000, "bit_us": 40, "code_family_size": 6,
-    "separation_bits": 5, "bit_tolerance": 0.3, "min_code_hits": 2, "lens_area_mm2": 100,
+    "separation_bits": 5, "bit_tolerance": 0.3, "min_code_hits": 2, "grid_sigmas": 3.5, "lens_area_mm2": 100,
     "threshold_nw": 20, "fov_sigma_deg": 1.5, "zero_reference_deg": 10,
     "receiver": {"and_hypothesis": false, "min_burst_fraction": 0.5, "merge_gaps": false, "min_gap_us": 20,
                  "natural_noise": false, "edge_jitter": false, "agc": false},
@@ -99,6 +99,7 @@ void ExpectEveryField(const SceneDef& s) {
   EXPECT_EQ(n.separation_bits, 5.0);
   EXPECT_NEAR(n.bit_tolerance, 0.3, kTolerance);
   EXPECT_EQ(n.min_code_hits, 2);
+  EXPECT_EQ(n.grid_sigmas, 3.5);
   EXPECT_FALSE(n.receiver.and_hypothesis);
   EXPECT_NEAR(n.receiver.min_burst_fraction, 0.5, kTolerance);
   EXPECT_FALSE(n.receiver.merge_gaps);
