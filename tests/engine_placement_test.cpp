@@ -274,6 +274,22 @@ TEST(Placement, DefaultCollisionMarginHoldsEverywhereByBruteForce) {
             DegToRad(29.0));
 }
 
+// the optimiser scores placements on the map's error, the systematic term of an uncorrected
+// bias included: its summary is the map's, and keeping the bias ("none") costs p95.
+TEST(Placement, ScoresOnTheMapsErrorWithTheRemainingBias) {
+  SceneDef kept = DefaultScene();
+  kept.positioning.bias_correction = BiasCorrection::kNone;
+  const std::vector<Eigen::Vector2d> at = {kept.beacons[0].pos_m, kept.beacons[1].pos_m, kept.beacons[2].pos_m};
+  PrecisionMapOptions mo = PrecisionMapOptionsFrom(kept);
+  mo.cell_m = 0.05;
+  const PlacementScore with_bias = ScorePlacement(kept, at, PlacementObjective::kP95, 0.05);
+  const PrecisionMap map = ComputePrecisionMap(kept, mo);
+  EXPECT_DOUBLE_EQ(with_bias.summary.p95_mm, map.summary.p95_mm);
+  EXPECT_DOUBLE_EQ(with_bias.summary.mean_mm, map.summary.mean_mm);
+  const PlacementScore corrected = ScorePlacement(DefaultScene(), at, PlacementObjective::kP95, 0.05);
+  EXPECT_GT(with_bias.summary.mean_mm, corrected.summary.mean_mm);
+}
+
 TEST(Placement, OptimiserIsDeterministicAndAddsTheBruteForceFourthBeacon) {
   const SceneDef s = CandidateScene();
   PlacementOptions o;
