@@ -56,10 +56,10 @@ TEST(Calibration, FitRecoversAKnownMonotoneBiasWithinItsStatedUncertainty) {
       const double z = std::abs(RadToDeg(r.bias_rad) - KnownBias_deg(w)) / RadToDeg(r.bias_sigma_rad);
       inside_2 += z <= 2.0;
       ++total;
-      // between knots the stated uncertainty is the standard error of about one point or
-      // less (pooled), not inflated.
+      // between knots the stated uncertainty is about the standard error of one point: less
+      // where points pool on a flat bias, more where they pool on a slope, never far more.
       if (DegToRad(w) <= t.knots.back().window_rad) {
-        EXPECT_LE(RadToDeg(r.bias_sigma_rad), 0.07 / std::sqrt(1000.0) * 1.01) << w;
+        EXPECT_LE(RadToDeg(r.bias_sigma_rad), 3.0 * 0.07 / std::sqrt(1000.0)) << w;
       }
       if (z > worst_z) {
         worst_z = z;
@@ -69,7 +69,7 @@ TEST(Calibration, FitRecoversAKnownMonotoneBiasWithinItsStatedUncertainty) {
   }
   const double share = static_cast<double>(inside_2) / total;
   std::printf("share within 2 sigma %.3f, worst %.2f sigma at %.3f deg\n", share, worst_z, worst_w);
-  // a normal error is within 2 sigma 95.4 % of the time (measured: 0.959 over these 20 fits).
+  // a normal error is within 2 sigma 95.4 % of the time (measured: 0.976 over these 20 fits).
   // The tail is a little heavier: a pair pooled on a slope is off by up to half the slope
   // times its span, which its standard error does not hold (measured worst: 4.8 sigma).
   EXPECT_GE(share, 0.93);
@@ -209,6 +209,34 @@ TEST(Calibration, CorrectsABearingByTheBiasAtItsMeasuredWindow) {
   // other corrections leave Phi_b to LocateTurn.
   scene.positioning.bias_correction = BiasCorrection::kModel;
   EXPECT_EQ(CorrectBearing(scene, d).bearing_rad, d.phi_b_rad);
+}
+
+// scenes/calibration/default_receiver.json is the default receiver's: a fresh fit on another
+// seed agrees with it within their joint uncertainty over the windows both saw.
+TEST(Calibration, ShippedCalibrationIsTheDefaultReceivers) {
+  const CalibrationLoadResult shipped = LoadCalibration(std::string(BEAMS_SOURCE_DIR) + "/scenes/calibration/default_receiver.json");
+  ASSERT_TRUE(shipped.ok) << shipped.message;
+  SceneDef scene = DefaultScene();
+  CalibrateOptions options;
+  options.turns = 1000;
+  options.seed = 3;
+  const CalibrateResult fresh = CalibrateScene(scene, options);
+  ASSERT_TRUE(fresh.ok) << fresh.message;
+  int checked = 0, within = 0;
+  for (const CodeCalibration& f : fresh.calibration.codes) {
+    const CodeCalibration* s = shipped.calibration.Find(Code{f.code, f.bits});
+    ASSERT_NE(s, nullptr) << f.code;
+    for (double w = DegToRad(1.0); w < DegToRad(11.9); w += DegToRad(0.05)) {
+      const BiasCorrectionResult a = Evaluate(*s, w), b = Evaluate(f, w);
+      if (!a.ok() || !b.ok()) continue;
+      ++checked;
+      within += std::abs(a.bias_rad - b.bias_rad) <= 3.0 * std::hypot(a.bias_sigma_rad, b.bias_sigma_rad);
+    }
+  }
+  EXPECT_GT(checked, 500);
+  // 3 joint sigmas hold 99.7 % of normal differences; the pooled pairs' heavier tail (above)
+  // leaves a little less.
+  EXPECT_GE(static_cast<double>(within) / checked, 0.97) << within << " of " << checked;
 }
 
 // section VII-F: over the paper's windows (4-150 mW at 1 m) the bias of Phi_b ranges over

@@ -175,29 +175,35 @@ CodeCalibration FitCodeCalibration(const std::string& name, const std::vector<ui
   const double sign = cov < 0.0 ? -1.0 : 1.0;  // fit sign * bias non-decreasing
   // pool adjacent violators.
   struct Block {
-    double w = 0.0, wy = 0.0, n_sigma2 = 0.0;
+    double w = 0.0, wy = 0.0, wy2 = 0.0, n_sigma2 = 0.0;
     int64_t samples = 0;
+    int points = 0;
     double first_x = 0.0, last_x = 0.0;  // the windows of its first and last point
     double y() const { return wy / w; }
+    // the spread of its points' means beyond their noise: the bias varies inside the block.
+    double excess() const { return std::max(0.0, wy2 / w - y() * y() - (points - 1) / w); }
   };
   std::vector<Block> blocks;
   for (size_t i = 0; i < points.size(); ++i) {
     const CalibrationPoint& p = points[i];
-    Block b{w[i], w[i] * sign * p.bias_rad, static_cast<double>(p.samples) * p.sigma_rad * p.sigma_rad, p.samples,
-            p.window_rad, p.window_rad};
+    Block b{w[i], w[i] * sign * p.bias_rad, w[i] * p.bias_rad * p.bias_rad,
+            static_cast<double>(p.samples) * p.sigma_rad * p.sigma_rad, p.samples, 1, p.window_rad, p.window_rad};
     while (!blocks.empty() && blocks.back().y() >= b.y()) {
       const Block& a = blocks.back();
-      b = Block{a.w + b.w, a.wy + b.wy, a.n_sigma2 + b.n_sigma2, a.samples + b.samples, a.first_x, b.last_x};
+      b = Block{a.w + b.w,          a.wy + b.wy,         a.wy2 + b.wy2, a.n_sigma2 + b.n_sigma2, a.samples + b.samples,
+                a.points + b.points, a.first_x,          b.last_x};
       blocks.pop_back();
     }
     blocks.push_back(b);
   }
   // a block is flat from its first point's window to its last's: a knot at each end (one
-  // when they coincide), both with the block's mean and standard error.
+  // when they coincide), both with the block's mean; their uncertainty is its standard
+  // error and, when the bias varies inside the block, what that leaves at an end (three
+  // times the excess variance: the end of a linear run over the block's mean).
   for (const Block& b : blocks) {
     CalibrationKnot k;
     k.bias_rad = sign * b.y();
-    k.bias_sigma_rad = 1.0 / std::sqrt(b.w);
+    k.bias_sigma_rad = std::sqrt(1.0 / b.w + b.excess());
     k.sigma_rad = std::sqrt(b.n_sigma2 / static_cast<double>(b.samples));
     const bool two = b.last_x > b.first_x;
     k.samples = two ? b.samples / 2 : b.samples;
