@@ -39,6 +39,13 @@ inline std::string ScratchDir(const std::string& name) {
   return dir.string();
 }
 
+// the shipped scenes name scenes/calibration/default_receiver.json relative to their folder:
+// a copy of one in `dir` needs the folder next to it.
+inline void CopyShippedCalibration(const std::string& dir) {
+  std::filesystem::copy(SourcePath("scenes/calibration"), dir + "/calibration",
+                        std::filesystem::copy_options::recursive | std::filesystem::copy_options::overwrite_existing);
+}
+
 // single-quote an argument for the shell.
 inline std::string Quote(const std::string& arg) {
   std::string q = "'";

@@ -26,7 +26,11 @@ class TuneFixture : public ::testing::Test {
     dir_ = ScratchDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
     scene_ = dir_ + "/tune.json";
     std::filesystem::copy_file(SourcePath("scenes/eurobot.json"), scene_);
+    CopyShippedCalibration(dir_);
     out_ = dir_ + "/out";
+    // a scene saved to out_ names its calibration as the scene does.
+    std::filesystem::create_directories(out_);
+    CopyShippedCalibration(out_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
 

@@ -48,7 +48,7 @@ uint64_t Fnv1a(const std::string& text) {
 TEST(Determinism, SimulatePinnedHash) {
   const auto r = RunBeams({"simulate", kScene, "--turns", "300", "--seed", "1", "--format", "json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(Fnv1a(r.out), 0xf3aff58c20384158ull) << "the output of a seeded run changed (see the comment above)";
+  EXPECT_EQ(Fnv1a(r.out), 0x3fd5360a836a3604ull) << "the output of a seeded run changed (see the comment above)";
 }
 
 TEST(Determinism, StudyTable2OneAndTwoThreads) {

@@ -161,6 +161,7 @@ TEST(RenderCli, HeatmapRangeFromTheCommandLineOrTheScene) {
   ASSERT_NE(text.find(key), std::string::npos);
   text.replace(text.find(key), key.size(), key + "\"heatmap_range_mm\": [0, 40], ");
   std::ofstream(dir + "/fixed.json") << text;
+  CopyShippedCalibration(dir);
   const std::vector<std::string> common = {"--size", "800x550", "--turns", "2"};
   auto render = [&](std::vector<std::string> args) {
     args.insert(args.end(), common.begin(), common.end());

@@ -101,7 +101,8 @@ TEST(TuneScenePatch, SavesTheEurobotSceneChangingOneLine) {
   after.beacons[1].pos_m = {1.5, 2.08};
   SaveText out;
   std::string why;
-  ASSERT_TRUE(SceneSaveText(text, loaded.scene, after, "tune.json", &out, &why)) << why;
+  const std::string target = testing::SourcePath("scenes/tune.json");  // same folder: nothing else moves
+  ASSERT_TRUE(SceneSaveText(text, loaded.scene, after, target, &out, &why, path)) << why;
   EXPECT_TRUE(out.kept_layout);
   const std::vector<std::string> a = testing::Lines(text), b = testing::Lines(out.text);
   ASSERT_EQ(a.size(), b.size());
@@ -112,9 +113,14 @@ TEST(TuneScenePatch, SavesTheEurobotSceneChangingOneLine) {
       EXPECT_NE(b[i].find("\"name\": \"B2\", \"x_m\": 1.5, \"y_m\": 2.08,"), std::string::npos) << b[i];
     }
   EXPECT_EQ(differing, 1);
-  const SceneLoadResult again = ParseScene(out.text, "tune.json");
+  const SceneLoadResult again = ParseScene(out.text, target);
   ASSERT_TRUE(again.ok) << again.message;
   EXPECT_EQ(again.scene.beacons[1].pos_m, Eigen::Vector2d(1.5, 2.08));
+  // saved to another folder, the relative calibration names the same file from there.
+  SaveText moved;
+  ASSERT_TRUE(SceneSaveText(text, loaded.scene, after, testing::SourcePath("tune.json"), &moved, &why, path)) << why;
+  EXPECT_NE(moved.text.find("\"calibration\": \"scenes/calibration/default_receiver.json\""), std::string::npos);
+  EXPECT_TRUE(ParseScene(moved.text, testing::SourcePath("tune.json")).ok);
 }
 
 TEST(TuneScenePatch, FallsBackToOrderedJsonAndSaysWhatWasLost) {

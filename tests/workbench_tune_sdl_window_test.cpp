@@ -164,6 +164,7 @@ Replay ReplayHeadless(const std::string& name, const std::string& script) {
   for (const std::string& d : {r.window_dir, r.headless_dir}) {
     std::filesystem::create_directories(d);
     std::filesystem::copy_file(SourcePath("scenes/eurobot.json"), d + "/tune.json");
+    CopyShippedCalibration(d);
   }
   std::ofstream(r.dir + "/run.tune") << script;
   r.headless = RunBeams({"tune", r.headless_dir + "/tune.json", "--headless", "--script", r.dir + "/run.tune", "-o", r.headless_dir},

@@ -74,6 +74,7 @@ class TuneSessionFile : public ::testing::Test {
     dir_ = testing::ScratchDir("tune-session");
     path_ = dir_ + "/tune.json";
     std::filesystem::copy_file(testing::SourcePath("scenes/eurobot.json"), path_);
+    testing::CopyShippedCalibration(dir_);
     std::string why;
     ASSERT_TRUE(session_.Load(path_, &why)) << why;
   }

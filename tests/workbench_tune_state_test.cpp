@@ -163,6 +163,7 @@ TEST_F(TuneState, AShippedSceneIsSavedToACopy) {
   std::filesystem::create_directories(work);
   std::ofstream(repo + "/docs/scene-format.md") << "# scenes\n";
   std::filesystem::copy_file(SourcePath("scenes/eurobot.json"), repo + "/scenes/eurobot.json");
+  CopyShippedCalibration(repo + "/scenes");
   const std::string script = Script("drag beacon 2 to 1.50 2.08\nkey s\n");
   const std::filesystem::path was = std::filesystem::current_path();
   std::filesystem::current_path(work);

@@ -36,6 +36,7 @@ TEST(Watch, RendersAgainOnEveryChangeAndSurvivesABadEdit) {
   const std::string scene = dir + "/scene.json", png = dir + "/out.png", err = dir + "/err.txt", pid = dir + "/pid";
   const std::string text = ReadText(SourcePath("scenes/eurobot.json"));
   std::ofstream(scene) << text;
+  CopyShippedCalibration(dir);
   const std::string cmd = "DISPLAY= " + Quote(BEAMS_EXE) + " render " + Quote(scene) + " -o " + Quote(png) +
                           " --size 640x480 --turns 2 --watch > /dev/null 2> " + Quote(err) + " & echo $! > " + Quote(pid);
   ASSERT_EQ(std::system(cmd.c_str()), 0);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -308,9 +309,32 @@ bool PatchJsonText(std::string_view text, const std::vector<FieldEdit>& edits, s
   return true;
 }
 
+namespace {
+
+// the edit that keeps a relative sensor.calibration naming its file when the scene moves
+// from `from_path`'s folder to `to_path`'s; none when the name reaches a file from there too.
+std::vector<FieldEdit> CalibrationMove(std::string_view text, const std::string& from_path, const std::string& to_path) {
+  namespace fs = std::filesystem;
+  if (from_path.empty()) return {};
+  const nlohmann::json doc = nlohmann::json::parse(text.begin(), text.end(), nullptr, false, /*ignore_comments=*/true);
+  if (!doc.is_object() || !doc.contains("sensor") || !doc["sensor"].is_object()) return {};
+  const nlohmann::json& node = doc["sensor"].value("calibration", nlohmann::json());
+  if (!node.is_string() || fs::path(node.get<std::string>()).is_relative() == false) return {};
+  std::error_code ec;
+  const fs::path from = fs::absolute(fs::path(from_path), ec).parent_path();
+  const fs::path to = fs::absolute(fs::path(to_path), ec).parent_path();
+  if (ec || from.lexically_normal() == to.lexically_normal() || fs::exists(to / node.get<std::string>(), ec)) return {};
+  const fs::path moved = (from / node.get<std::string>()).lexically_normal().lexically_relative(to.lexically_normal());
+  if (moved.empty()) return {};
+  return {FieldEdit{{"sensor", "calibration"}, nlohmann::json(moved.generic_string()).dump()}};
+}
+
+}  // namespace
+
 bool SceneSaveText(std::string_view original_text, const SceneDef& before, const SceneDef& after,
-                   const std::string& source, SaveText* out, std::string* why) {
-  const std::vector<FieldEdit> edits = TuneEdits(before, after);
+                   const std::string& source, SaveText* out, std::string* why, const std::string& text_path) {
+  std::vector<FieldEdit> edits = TuneEdits(before, after);
+  for (FieldEdit& e : CalibrationMove(original_text, text_path, source)) edits.push_back(std::move(e));
   std::string text, patch_why;
   if (PatchJsonText(original_text, edits, &text, &patch_why)) {
     const SceneLoadResult r = ParseScene(text, source);

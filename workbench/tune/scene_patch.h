@@ -44,7 +44,10 @@ struct SaveText {
 // the text that saves `after`, given the file `original_text` that holds `before`; it is
 // checked by loading it back (the tuned fields must read back exactly). False and *why
 // when neither way gives a scene that loads back to `after`.
+// `text_path` is where `original_text` was read: a relative sensor.calibration that reaches no
+// file from `source`'s folder is rewritten to name the same file from there (empty: the text
+// is already there).
 bool SceneSaveText(std::string_view original_text, const SceneDef& before, const SceneDef& after,
-                   const std::string& source, SaveText* out, std::string* why);
+                   const std::string& source, SaveText* out, std::string* why, const std::string& text_path = "");
 
 }  // namespace beams::tune

@@ -106,6 +106,7 @@ bool Session::LoadText(const std::string& text, const std::string& path, std::st
   if (save_path_.empty()) save_path_ = path;
   loaded_ = saved_ = scene_ = r.scene;
   saved_text_ = text;
+  saved_text_path_ = path;
   selected_ = 0;
   touched_ = kTouchedAll;
   undo_.clear();
@@ -271,10 +272,11 @@ unsigned Session::TakeTouched() {
 bool Session::Save(std::string* message) {
   SaveText out;
   std::string why;
-  if (!SceneSaveText(saved_text_, saved_, scene_, save_path_, &out, &why)) return *message = why, false;
+  if (!SceneSaveText(saved_text_, saved_, scene_, save_path_, &out, &why, saved_text_path_)) return *message = why, false;
   if (!render::WriteBytesAtomically(save_path_, out.text, &why)) return *message = why, false;
   saved_ = scene_;
   saved_text_ = out.text;
+  saved_text_path_ = save_path_;
   *message = "saved " + BaseName(save_path_) + save_note_ + (out.kept_layout ? "" : " (" + out.note + ")");
   return true;
 }
@@ -294,7 +296,7 @@ bool Session::WriteRecovery(std::string* message) {
   SaveText out;
   std::string why, note;
   const std::string first = RecoveryPath();
-  if (!SceneSaveText(saved_text_, saved_, scene_, first, &out, &why)) {
+  if (!SceneSaveText(saved_text_, saved_, scene_, first, &out, &why, saved_text_path_)) {
     out.text = SceneToJson(scene_);
     note = " (written field by field: " + why + ")";
   }

@@ -121,6 +121,7 @@ class Session {
   SceneDef loaded_;       // as loaded (reset)
   SceneDef saved_;        // as last written (dirty flag, the text below holds it)
   std::string saved_text_;
+  std::string saved_text_path_;  // where saved_text_ is (its relative calibration is from there)
   SceneDef scene_;
   int selected_ = 0;
   unsigned touched_ = kTouchedAll;
