@@ -55,6 +55,7 @@ PrecisionEvaluator::PrecisionEvaluator(const SceneDef& scene, const PrecisionMap
   weight_table_.assign(nb, std::vector<double>(kTableSize + 1));
   half_table_.assign(nb, std::vector<double>(kTableSize + 1));
   bias_table_.assign(nb, {});
+  independent_bias_ = scene.positioning.bias_correction == BiasCorrection::kCalibration;
   max_half_rad_.resize(nb);
   // per beacon: the weight 1 / variance and the half window at k * step, k = 0..N.
   for (size_t b = 0; b < nb; ++b) {
@@ -138,10 +139,13 @@ uint8_t PrecisionEvaluator::Cell(const Eigen::Vector2d& p, const Eigen::Vector2d
     }
   }
   // information of (x, y, heading): per bearing w g g^T with g = (dy/d^2, -dx/d^2, -1).
-  // with the remaining biases b: J^T W b = (sum w b gx, sum w b gy, -sum w b).
-  int usable = 0;
+  // with the remaining biases b: J^T W b = (sum w b gx, sum w b gy, -sum w b), one term
+  // for a bias common to every turn (a model's), one per bearing for a calibration's left
+  // bias, whose sign is unknown bearing by bearing (engine/pose.h AddSystematicSpread).
+  int usable = 0, terms = 0;
   bool biased = false;
-  double sw = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, syy = 0.0, rx = 0.0, ry = 0.0, rb = 0.0;
+  double sw = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, syy = 0.0;
+  double rx[kMaxCellBeacons] = {}, ry[kMaxCellBeacons] = {}, rb[kMaxCellBeacons] = {};
   for (int b = 0; b < nb; ++b) {
     if (!use[b] || !(w[b] > 0.0)) continue;
     ++usable;
@@ -156,10 +160,12 @@ uint8_t PrecisionEvaluator::Cell(const Eigen::Vector2d& p, const Eigen::Vector2d
     const double bias = Bias(b, dist[b]);
     if (bias == 0.0) continue;
     biased = true;
-    rx += w[b] * bias * gx;
-    ry += w[b] * bias * gy;
-    rb += w[b] * bias;
+    rx[terms] += w[b] * bias * gx;
+    ry[terms] += w[b] * bias * gy;
+    rb[terms] += w[b] * bias;
+    if (independent_bias_) ++terms;
   }
+  if (biased && !independent_bias_) terms = 1;
   *semi_major_m = NAN;
   *heading_sigma_rad = NAN;
   if (rms_m) *rms_m = NAN;
@@ -176,15 +182,20 @@ uint8_t PrecisionEvaluator::Cell(const Eigen::Vector2d& p, const Eigen::Vector2d
   double heading_var = std::max(0.0, det_m / (sw * det_s));
   double trace = (a + c) / det_s;
   if (biased) {
-    // the shift s = I^-1 J^T W b by blocks: position S^-1 (r_xy - sum w g rb / sw), then the
-    // heading; the covariance gains s s^T (engine/pose.h AddSystematic).
-    const double ux = rx - sx * rb / sw, uy = ry - sy * rb / sw;
-    const double px = (c * ux - bxy * uy) / det_s, py = (a * uy - bxy * ux) / det_s;
-    const double ph = (sx * px + sy * py - rb) / sw;
-    const double pxx = c / det_s + px * px, pyy = a / det_s + py * py, pxy = -bxy / det_s + px * py;
+    // each shift s = I^-1 J^T W b by blocks: position S^-1 (r_xy - sum w g rb / sw), then the
+    // heading; the covariance gains s s^T per term (engine/pose.h AddSystematic).
+    double pxx = c / det_s, pyy = a / det_s, pxy = -bxy / det_s;
+    for (int t = 0; t < terms; ++t) {
+      const double ux = rx[t] - sx * rb[t] / sw, uy = ry[t] - sy * rb[t] / sw;
+      const double px = (c * ux - bxy * uy) / det_s, py = (a * uy - bxy * ux) / det_s;
+      const double ph = (sx * px + sy * py - rb[t]) / sw;
+      pxx += px * px;
+      pyy += py * py;
+      pxy += px * py;
+      heading_var += ph * ph;
+    }
     semi = std::sqrt(0.5 * (pxx + pyy) + std::hypot(0.5 * (pxx - pyy), pxy));
     trace = pxx + pyy;
-    heading_var += ph * ph;
   }
   *semi_major_m = semi;
   *heading_sigma_rad = std::sqrt(heading_var);

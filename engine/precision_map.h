@@ -124,6 +124,7 @@ class PrecisionEvaluator {
   std::vector<std::vector<double>> weight_table_;   // per beacon: 1 / variance at k * step
   std::vector<std::vector<double>> half_table_;     // per beacon: half window at k * step
   std::vector<std::vector<double>> bias_table_;     // per beacon: remaining bias at k * step (empty: none)
+  bool independent_bias_ = false;  // calibrated: each bearing's left bias has its own unknown sign
   mutable std::vector<double> scratch_;
 };
 

@@ -7,8 +7,10 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 
+#include "engine/calibrate.h"
 #include "engine/pose.h"
 #include "engine/simulate.h"
 #include "engine/statistics.h"
@@ -74,6 +76,43 @@ TEST(PrecisionMap, CellsCarryTheSystematicTermOfTheRemainingBias) {
     EXPECT_NEAR(m.heading_deg[k], RadToDeg(e.heading_sigma_rad), kRelativeTolerance * m.heading_deg[k]);
     // corrected: no systematic term, the plain inverse.
     EXPECT_NEAR(corrected.rms_mm[k], 1e3 * std::sqrt(trace_without), kRelativeTolerance * corrected.rms_mm[k]);
+  }
+}
+
+// calibrated: what the correction leaves has an unknown sign bearing by bearing, so each
+// cell gains one s s^T per bearing (engine/pose.h AddSystematicSpread), not one common shift.
+TEST(PrecisionMap, CalibratedCellsCarryOneSpreadTermPerBearing) {
+  SceneDef s = DefaultScene();
+  const CalibrationLoadResult shipped = LoadCalibration(std::string(BEAMS_SOURCE_DIR) + "/scenes/calibration/default_receiver.json");
+  ASSERT_TRUE(shipped.ok) << shipped.message;
+  s.sensor.calibration = shipped.calibration;
+  s.positioning.bias_correction = BiasCorrection::kCalibration;
+  const PrecisionMap m = ComputePrecisionMap(s, PrecisionMapOptionsFrom(s));
+  for (const auto& [i, j] : {std::pair{100, 70}, {3, 3}, {290, 190}, {150, 100}, {10, 190}}) {
+    const size_t k = static_cast<size_t>(j) * m.nx + i;
+    ASSERT_EQ(m.flags[k], kCellOk);
+    Pose2 pose;
+    pose.pos_m = m.CellCentre(i, j);
+    const std::vector<BearingObservation> obs = PredictedObservations(s, pose);
+    PoseEstimate e;
+    ASSERT_TRUE(PredictCovariance(pose, obs, &e.covariance));
+    e.pose = pose;
+    std::vector<double> left;
+    for (const BearingObservation& o : obs) left.push_back(RemainingBias_rad(s, o.beacon, (o.beacon_m - pose.pos_m).norm()));
+    ASSERT_GT(*std::min_element(left.begin(), left.end()), 0.0);  // every window inside the calibration
+    const Eigen::Matrix3d plain = e.covariance;
+    AddSystematicSpread(pose, obs, left, {}, &e);
+    ASSERT_GT((e.covariance - plain).norm(), 0.0);
+    // a common shift of the same biases gives another answer: the test tells them apart.
+    PoseEstimate common = e;
+    common.covariance = plain;
+    AddSystematic(SystematicShift(pose, obs, left), &common);
+    const double spread_trace = e.covariance.topLeftCorner<2, 2>().trace();
+    const double common_trace = common.covariance.topLeftCorner<2, 2>().trace();
+    ASSERT_GT(std::abs(common_trace - spread_trace), 10 * kRelativeTolerance * spread_trace);
+    EXPECT_NEAR(m.rms_mm[k], 1e3 * std::sqrt(spread_trace), kRelativeTolerance * m.rms_mm[k]);
+    EXPECT_NEAR(m.values_mm[k], 1e3 * e.ellipse.semi_major_m, kRelativeTolerance * m.values_mm[k]);
+    EXPECT_NEAR(m.heading_deg[k], RadToDeg(e.heading_sigma_rad), kRelativeTolerance * m.heading_deg[k]);
   }
 }
 
