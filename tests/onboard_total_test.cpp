@@ -4,7 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
 #include <random>
 
 #include "engine/onboard/units.h"
@@ -254,6 +258,68 @@ TEST(Total, EveryFlippedBearingOfRandomPosesIsCaught) {
     ++checked;
   }
   EXPECT_GT(checked, 29990);
+}
+
+// TotalBatch answers each set with Total's numbers, bit for bit: random EUROBOT poses (the
+// two-lane path, so within 10 nm as Total is), mixed with every case the lanes leave to Total
+// (a NaN or infinite bearing, the beacons' circle, a flipped bearing, bearings many turns
+// off), in both lanes and an odd count; and beacon sets the batch leaves to Total whole.
+TEST(Total, BatchGivesTotalsNumbersBitForBit) {
+  auto same = [](const TotalResult& a, const TotalResult& b) {
+    return a.status == b.status && std::string(a.message) == b.message &&
+           std::bit_cast<uint64_t>(a.pos_m.x()) == std::bit_cast<uint64_t>(b.pos_m.x()) &&
+           std::bit_cast<uint64_t>(a.pos_m.y()) == std::bit_cast<uint64_t>(b.pos_m.y()) &&
+           std::bit_cast<uint64_t>(a.heading_rad) == std::bit_cast<uint64_t>(b.heading_rad) &&
+           std::bit_cast<uint64_t>(a.reliability) == std::bit_cast<uint64_t>(b.reliability);
+  };
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> x(0.0, 3.0), y(0.0, 2.0), h(0.0, kTwoPi);
+  std::vector<std::array<double, 3>> sets;
+  std::vector<Eigen::Vector2d> truth;
+  for (int t = 0; t < 100001; ++t) {
+    const Eigen::Vector2d p(x(rng), y(rng));
+    std::array<double, 3> a = Bearings(kEurobot, p, h(rng));
+    truth.push_back(p);
+    switch (t % 97) {
+      case 3: a[1] = NAN; break;
+      case 8: a[2] = INFINITY; break;
+      case 15: a[0] += kPi; break;                      // inconsistent
+      case 22: a = {a[0] + 40.0 * kTwoPi, a[1] - 3.0 * kTwoPi, a[2]}; break;  // a heading to wrap
+      case 40: a = {0.3, 0.3, 0.3 + kPi}; break;        // inconsistent: equal bearings
+      default: break;
+    }
+    sets.push_back(a);
+  }
+  std::vector<TotalResult> out(sets.size());
+  TotalBatch(kEurobot, sets.data(), sets.size(), out.data());
+  int ok = 0;
+  double worst_m = 0.0;
+  for (size_t i = 0; i < sets.size(); ++i) {
+    ASSERT_TRUE(same(out[i], Total(kEurobot, sets[i]))) << i << " " << ToString(out[i].status);
+    if (out[i].ok()) ++ok;
+    if (out[i].ok() && i < truth.size() && i % 97 != 22) worst_m = std::max(worst_m, (out[i].pos_m - truth[i]).norm());
+  }
+  EXPECT_GT(ok, 95000);
+  EXPECT_LT(worst_m, kExactBearingsTolerance_m);
+  // the robot on the beacons' circle (unit circle, beacons at 0, 120, 240 degrees) in
+  // either lane, beside fixes just inside it.
+  Beacons round;
+  for (int i = 0; i < 3; ++i) round[i] = Eigen::Vector2d(std::cos(DegToRad(120.0 * i)), std::sin(DegToRad(120.0 * i)));
+  const Eigen::Vector2d rim(std::cos(DegToRad(60.0)), std::sin(DegToRad(60.0)));
+  const std::vector<std::array<double, 3>> near = {Bearings(round, rim, 0.0), Bearings(round, 0.999 * rim, 0.0),
+                                                   Bearings(round, 0.5 * rim, 1.0), Bearings(round, rim, 0.0)};
+  std::vector<TotalResult> circle(near.size());
+  TotalBatch(round, near.data(), near.size(), circle.data());
+  EXPECT_EQ(circle[0].status, TotalStatus::kOnCircle);
+  EXPECT_EQ(circle[3].status, TotalStatus::kOnCircle);
+  for (size_t i = 0; i < near.size(); ++i) EXPECT_TRUE(same(circle[i], Total(round, near[i]))) << i;
+  // beacon sets the lanes never see: coincident beacons, a NaN coordinate.
+  for (const Beacons& b : {Beacons{kEurobot[0], kEurobot[0], kEurobot[2]},
+                           Beacons{kEurobot[0], Eigen::Vector2d(NAN, 1.0), kEurobot[2]}}) {
+    std::vector<TotalResult> few(5);
+    TotalBatch(b, sets.data(), few.size(), few.data());
+    for (size_t i = 0; i < few.size(); ++i) EXPECT_TRUE(same(few[i], Total(b, sets[i]))) << i;
+  }
 }
 
 TEST(Total, OptionsAreValidated) {

@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstddef>
 #include <string>
 
 #include "units.h"
@@ -55,6 +56,12 @@ struct TotalOptions {
 // beacons in the table frame, bearings relative to the robot heading (CCW, any branch).
 TotalResult Total(const std::array<Eigen::Vector2d, 3>& beacons_m, const std::array<double, 3>& bearings_rad,
                   const TotalOptions& options = {});
+
+// Total of many bearing sets from the same three beacons: out[i] is Total(beacons_m,
+// bearings_rad[i], options), the same numbers, two sets computed at once in the lanes of
+// one register (about half the cost per set; docs/performance.md).
+void TotalBatch(const std::array<Eigen::Vector2d, 3>& beacons_m, const std::array<double, 3>* bearings_rad, size_t n,
+                TotalResult* out, const TotalOptions& options = {});
 
 // each bearing minus its reprojection from `fix` (rad, wrapped to [-pi, pi)); NaN for a
 // beacon at the fix.
