@@ -1,10 +1,11 @@
 // Speed targets of positioning: BM_Total (ToTal, position + reliability + heading +
 // consistency) against BM_TotalPublished (the paper's form + libm atan2), ratio <= 0.6
-// (BM_TotalRatio measures both alternately), BM_PoseLeastSquares (4 bearings, consensus +
+// (BM_TotalRatio measures both alternately; BM_TotalBatchRatio with TotalBatch), BM_PoseLeastSquares (4 bearings, consensus +
 // LM + covariance), BM_PrecisionMap (300 x 200 map on one core, <= 20 ms; BM_PrecisionMapExact, and the table
 // building BM_PrecisionEvaluator and BM_CodeVarianceTable of the "exact" model) and
 // BM_Optimize (3 beacons on the EUROBOT band, p95 objective, <= 10 s); BM_PrecisionMapThreads
-// and BM_Optimize on 1 and 2 threads (all cores: map <= 5 ms, optimize >= 1.8x on 2 cores).
+// and BM_Optimize on 1 and 2 threads (all cores: map <= 5 ms, optimize >= 1.8x on 2 cores,
+// BM_OptimizeRatio measures both alternately).
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -127,6 +128,31 @@ void BM_TotalRatio(benchmark::State& state) {
 }
 BENCHMARK(BM_TotalRatio)->Unit(benchmark::kMillisecond);
 
+// TotalBatch (two sets a call in the lanes of a register, the same numbers as Total) and
+// the published form over all the poses, alternately in each iteration; as BM_TotalRatio.
+void BM_TotalBatchRatio(benchmark::State& state) {
+  const TotalPoses& p = Poses();
+  using Clock = std::chrono::steady_clock;
+  std::vector<TotalResult> out(p.bearings.size());
+  double ours_s = 0.0, published_s = 0.0;
+  for (auto _ : state) {
+    const Clock::time_point t0 = Clock::now();
+    TotalBatch(p.beacons, p.bearings.data(), p.bearings.size(), out.data());
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+    const Clock::time_point t1 = Clock::now();
+    for (const std::array<double, 3>& a : p.bearings) benchmark::DoNotOptimize(PublishedTotal(p.beacons, a));
+    const Clock::time_point t2 = Clock::now();
+    ours_s += std::chrono::duration<double>(t1 - t0).count();
+    published_s += std::chrono::duration<double>(t2 - t1).count();
+  }
+  const double calls = static_cast<double>(state.iterations()) * static_cast<double>(p.bearings.size());
+  state.counters["beams_ns"] = 1e9 * ours_s / calls;
+  state.counters["published_ns"] = 1e9 * published_s / calls;
+  state.counters["ratio"] = ours_s / published_s;
+}
+BENCHMARK(BM_TotalBatchRatio)->Unit(benchmark::kMillisecond);
+
 void BM_PoseLeastSquares(benchmark::State& state) {
   const std::vector<Eigen::Vector2d> b = {{-0.062, -0.062}, {-0.062, 2.062}, {3.062, 2.062}, {3.062, -0.062}};
   Pose2 p;
@@ -220,6 +246,33 @@ BENCHMARK(BM_Optimize)
     ->Unit(benchmark::kSecond)
     ->Iterations(1)
     ->UseRealTime();
+
+// the same search on 1 and on 2 threads, alternately in each iteration: counters seconds
+// of each and their ratio (1 thread / 2 threads), immune to the machine's drift between
+// two benchmarks. Args: beacons.
+void BM_OptimizeRatio(benchmark::State& state) {
+  const SceneDef scene = DefaultScene();
+  PlacementOptions options;
+  options.beacons = static_cast<int>(state.range(0));
+  using Clock = std::chrono::steady_clock;
+  double one_s = 0.0, two_s = 0.0;
+  for (auto _ : state) {
+    options.threads = 1;
+    const Clock::time_point t0 = Clock::now();
+    benchmark::DoNotOptimize(OptimizePlacement(scene, options).best.objective_mm);
+    const Clock::time_point t1 = Clock::now();
+    options.threads = 2;
+    benchmark::DoNotOptimize(OptimizePlacement(scene, options).best.objective_mm);
+    const Clock::time_point t2 = Clock::now();
+    one_s += std::chrono::duration<double>(t1 - t0).count();
+    two_s += std::chrono::duration<double>(t2 - t1).count();
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["one_thread_s"] = one_s / n;
+  state.counters["two_threads_s"] = two_s / n;
+  state.counters["speedup"] = one_s / two_s;
+}
+BENCHMARK(BM_OptimizeRatio)->Arg(3)->Unit(benchmark::kSecond)->Iterations(2)->UseRealTime();
 
 }  // namespace
 }  // namespace beams
