@@ -36,21 +36,19 @@ inline uint64_t Less(double a, double b) { return uint64_t{0} - static_cast<uint
 inline U2 Less(V2 a, V2 b) { return std::bit_cast<U2>(a < b); }
 inline uint64_t LessEq(double a, double b) { return uint64_t{0} - static_cast<uint64_t>(a <= b); }
 inline U2 LessEq(V2 a, V2 b) { return std::bit_cast<U2>(a <= b); }
-// std::max and std::min: (a < b) ? b : a and (b < a) ? b : a.
-template <class T>
-T Max(T a, T b) {
-  const auto m = Less(a, b);
+// std::max, std::min and std::abs: (a < b) ? b : a, (b < a) ? b : a, the sign bit cleared.
+inline double Max(double a, double b) { return std::max(a, b); }
+inline double Min(double a, double b) { return std::min(a, b); }
+inline double Abs(double x) { return std::abs(x); }
+inline V2 Max(V2 a, V2 b) {
+  const U2 m = Less(a, b);
   return Real((Bits(b) & m) | (Bits(a) & ~m));
 }
-template <class T>
-T Min(T a, T b) {
-  const auto m = Less(b, a);
+inline V2 Min(V2 a, V2 b) {
+  const U2 m = Less(b, a);
   return Real((Bits(b) & m) | (Bits(a) & ~m));
 }
-template <class T>
-T Abs(T x) {
-  return Real(Bits(x) & ~kSignBit);
-}
+inline V2 Abs(V2 x) { return Real(Bits(x) & ~kSignBit); }
 
 // sin and cos of two angles at once (packed), to within an ulp or two for |x| < 1e6:
 // x = n pi/2 + r with |r| <= pi/4 (pi/2 in two parts, Cody-Waite), then the Taylor series
