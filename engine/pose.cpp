@@ -86,6 +86,7 @@ PoseOptions PoseOptionsFrom(const SceneDef& scene) {
 }
 
 double RemainingBias_rad(const SceneDef& scene, int beacon, double distance_m) {
+  if (scene.positioning.bearing_sigma_rad > 0.0) return 0.0;
   switch (scene.positioning.bias_correction) {
     case BiasCorrection::kModel: return 0.0;
     case BiasCorrection::kNone: return BearingBias_rad(scene, beacon, distance_m);

@@ -30,7 +30,9 @@ std::vector<BearingObservation> TurnObservations(const SceneDef& scene, const Tu
 
 // the bias a bearing keeps after the scene's correction (positioning.bias_correction): 0 when
 // the model's bias is subtracted, the model's bias when it is not, the calibration's own
-// uncertainty at the window the beacon makes at that distance when it is calibrated.
+// uncertainty at the window the beacon makes at that distance when it is calibrated; 0 when
+// the scene gives one sigma for every bearing (positioning.bearing_sigma_deg: that sigma is
+// the bearing's whole error, a hypothesis to compare placements with).
 double RemainingBias_rad(const SceneDef& scene, int beacon, double distance_m);
 
 // one accepted bearing as the pose uses it with positioning.bias_correction "calibration":

@@ -248,6 +248,7 @@ TEST(CliContract, EveryCommandHasEachExitCodeWithItsMessageAndNoPartialFile) {
     {
       nlohmann::json fine = nlohmann::json::parse(ReadText(kScene));
       fine["positioning"]["grid_mm"] = 1;
+      fine["sensor"]["calibration"] = SourcePath("scenes/calibration/default_receiver.json");  // the copy is elsewhere
       std::ofstream(dir + "/in.fine.json") << fine.dump();
       std::ofstream many(dir + "/in.many.tune");
       many << "drag beacon 2 to 1.50 2.08\n";
