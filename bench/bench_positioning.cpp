@@ -106,15 +106,16 @@ void BM_TotalPublished(benchmark::State& state) {
 }
 BENCHMARK(BM_TotalPublished);
 
-// both over all the poses, alternately, in each iteration: counters ns per call of each and
-// their ratio (beams / published), immune to the machine's drift between two benchmarks.
-void BM_TotalRatio(benchmark::State& state) {
-  const TotalPoses& p = Poses();
+// times `ours` (all the poses) and the published form over the same poses alternately in
+// each iteration: counters ns per call of each and their ratio (beams / published), immune
+// to the machine's drift between two benchmarks.
+template <typename Ours>
+void RatioAgainstPublished(benchmark::State& state, const TotalPoses& p, Ours&& ours) {
   using Clock = std::chrono::steady_clock;
   double ours_s = 0.0, published_s = 0.0;
   for (auto _ : state) {
     const Clock::time_point t0 = Clock::now();
-    for (const std::array<double, 3>& a : p.bearings) benchmark::DoNotOptimize(Total(p.beacons, a));
+    ours();
     const Clock::time_point t1 = Clock::now();
     for (const std::array<double, 3>& a : p.bearings) benchmark::DoNotOptimize(PublishedTotal(p.beacons, a));
     const Clock::time_point t2 = Clock::now();
@@ -126,30 +127,26 @@ void BM_TotalRatio(benchmark::State& state) {
   state.counters["published_ns"] = 1e9 * published_s / calls;
   state.counters["ratio"] = ours_s / published_s;
 }
+
+// Total, one call a pose.
+void BM_TotalRatio(benchmark::State& state) {
+  const TotalPoses& p = Poses();
+  RatioAgainstPublished(state, p, [&] {
+    for (const std::array<double, 3>& a : p.bearings) benchmark::DoNotOptimize(Total(p.beacons, a));
+  });
+}
 BENCHMARK(BM_TotalRatio)->Unit(benchmark::kMillisecond);
 
 // TotalBatch (two sets a call in the lanes of a register, the same numbers as Total) and
 // the published form over all the poses, alternately in each iteration; as BM_TotalRatio.
 void BM_TotalBatchRatio(benchmark::State& state) {
   const TotalPoses& p = Poses();
-  using Clock = std::chrono::steady_clock;
   std::vector<TotalResult> out(p.bearings.size());
-  double ours_s = 0.0, published_s = 0.0;
-  for (auto _ : state) {
-    const Clock::time_point t0 = Clock::now();
+  RatioAgainstPublished(state, p, [&] {
     TotalBatch(p.beacons, p.bearings.data(), p.bearings.size(), out.data());
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
-    const Clock::time_point t1 = Clock::now();
-    for (const std::array<double, 3>& a : p.bearings) benchmark::DoNotOptimize(PublishedTotal(p.beacons, a));
-    const Clock::time_point t2 = Clock::now();
-    ours_s += std::chrono::duration<double>(t1 - t0).count();
-    published_s += std::chrono::duration<double>(t2 - t1).count();
-  }
-  const double calls = static_cast<double>(state.iterations()) * static_cast<double>(p.bearings.size());
-  state.counters["beams_ns"] = 1e9 * ours_s / calls;
-  state.counters["published_ns"] = 1e9 * published_s / calls;
-  state.counters["ratio"] = ours_s / published_s;
+  });
 }
 BENCHMARK(BM_TotalBatchRatio)->Unit(benchmark::kMillisecond);
 

@@ -233,22 +233,9 @@ std::string CalibrationToJson(const Calibration& c) {
 
 CalibrationLoadResult ParseCalibration(std::string_view json_text, std::string_view source) {
   CalibrationLoadResult result;
-  const std::string src(source);
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(json_text.begin(), json_text.end(), nullptr, true, /*ignore_comments=*/true);
-  } catch (const nlohmann::json::exception& e) {
-    result.message = src + ": malformed JSON: " + e.what();
-    return result;
-  }
-  try {
-    result.calibration = ReadCalibration(JsonReader(doc, ""));
-    result.ok = true;
-  } catch (const JsonError& e) {
-    result.message = src + ": " + (e.path.empty() ? std::string() : e.path + ": ") + "expected " + e.expected + ", found " + e.found;
-  } catch (const nlohmann::json::exception& e) {
-    result.message = src + ": " + e.what();
-  }
+  result.ok = ReadJsonDocument(json_text, std::string(source),
+                               [&](const nlohmann::json& doc) { result.calibration = ReadCalibration(JsonReader(doc, "")); },
+                               &result.message);
   return result;
 }
 

@@ -7,6 +7,26 @@
 
 namespace beams {
 
+bool ReadJsonDocument(std::string_view text, const std::string& source,
+                      const std::function<void(const nlohmann::json&)>& read, std::string* message) {
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(text.begin(), text.end(), nullptr, true, /*ignore_comments=*/true);
+  } catch (const nlohmann::json::exception& e) {
+    *message = source + ": malformed JSON: " + e.what();
+    return false;
+  }
+  try {
+    read(doc);
+    return true;
+  } catch (const JsonError& e) {
+    *message = source + ": " + (e.path.empty() ? std::string() : e.path + ": ") + "expected " + e.expected + ", found " + e.found;
+  } catch (const nlohmann::json::exception& e) {
+    *message = source + ": " + e.what();
+  }
+  return false;
+}
+
 namespace {
 
 const nlohmann::json kEmptyObject = nlohmann::json::object();

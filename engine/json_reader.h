@@ -3,9 +3,11 @@
 // thrown as JsonError and turned into one message by the scene loader (docs/design.md "Errors").
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/enum_names.h"
@@ -17,6 +19,12 @@ struct JsonError {
   std::string expected;  // e.g. "a number > 0"
   std::string found;     // e.g. "-5"
 };
+
+// parses a JSON text (comments allowed) and hands the document to `read`; malformed JSON,
+// a JsonError or a type error thrown by `read` becomes one message "SOURCE: PATH: expected
+// E, found F" (docs/design.md "Errors"). True when `read` ran to its end.
+bool ReadJsonDocument(std::string_view text, const std::string& source,
+                      const std::function<void(const nlohmann::json&)>& read, std::string* message);
 
 class JsonReader {
  public:

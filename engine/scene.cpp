@@ -476,14 +476,7 @@ SceneDef DefaultScene() {
 SceneLoadResult ParseScene(std::string_view json_text, std::string_view source) {
   SceneLoadResult result;
   const std::string src(source);
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(json_text.begin(), json_text.end(), nullptr, true, /*ignore_comments=*/true);
-  } catch (const nlohmann::json::exception& e) {
-    result.message = src + ": malformed JSON: " + e.what();
-    return result;
-  }
-  try {
+  result.ok = ReadJsonDocument(json_text, src, [&](const nlohmann::json& doc) {
     SceneDef scene = DefaultSceneNoBeacons();
     const auto slash = src.find_last_of('/');
     std::string stem = slash == std::string::npos ? src : src.substr(slash + 1);
@@ -492,12 +485,7 @@ SceneLoadResult ParseScene(std::string_view json_text, std::string_view source) 
     scene.description.clear();
     ParseTop(doc, std::filesystem::path(src).parent_path().string(), &scene);
     result.scene = std::move(scene);
-    result.ok = true;
-  } catch (const JsonError& e) {
-    result.message = src + ": " + e.path + ": expected " + e.expected + ", found " + e.found;
-  } catch (const nlohmann::json::exception& e) {
-    result.message = src + ": " + e.what();
-  }
+  }, &result.message);
   return result;
 }
 

@@ -7,12 +7,14 @@
 #include <signal.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <memory>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 #include <thread>
 
 #include "tests/cli_runner.h"
@@ -93,12 +95,21 @@ bool WaitFor(F done, std::chrono::milliseconds limit) {
   return done();
 }
 
-// the window's pixels as RGBA (24-bit TrueColor visual of Xvfb).
+// Xlib's default error handler ends the process; a window that is gone or not viewable yet
+// (SDL may make its window again while it sets up GL) only fails that screenshot.
+int IgnoreXError(Display*, XErrorEvent*) { return 0; }
+
+// the window's pixels as RGBA (24-bit TrueColor visual of Xvfb); false when the window
+// cannot be read.
 bool Screenshot(const std::string& display, unsigned long window, render::RgbaImage* img) {
+  XSetErrorHandler(IgnoreXError);
   Display* dpy = XOpenDisplay(display.c_str());
   if (!dpy) return false;
   XWindowAttributes attr;
-  XGetWindowAttributes(dpy, window, &attr);
+  if (!XGetWindowAttributes(dpy, window, &attr) || attr.map_state != IsViewable) {
+    XCloseDisplay(dpy);
+    return false;
+  }
   XImage* x = XGetImage(dpy, window, 0, 0, attr.width, attr.height, AllPlanes, ZPixmap);
   if (!x) {
     XCloseDisplay(dpy);
@@ -126,16 +137,34 @@ bool Screenshot(const std::string& display, unsigned long window, render::RgbaIm
   return true;
 }
 
+// the newest visible window named "beams tune" on `display`; 0 when there is none.
+unsigned long FindTuneWindow(const std::string& display, bool wait) {
+  const std::string ids = Shell("DISPLAY=" + display + (wait ? " timeout 20 xdotool search --sync" : " xdotool search") +
+                                " --onlyvisible --name 'beams tune' 2>/dev/null");
+  unsigned long newest = 0;
+  std::istringstream in(ids);
+  for (unsigned long id; in >> id;) newest = std::max(newest, id);
+  return newest;
+}
+
 // wait until the window shows the frame in `png` (a headless snapshot of the same state):
 // the window has drawn it, however long a loaded machine takes. *cmp says how it differs.
-bool WaitForFrame(const std::string& display, unsigned long window, const std::string& png, render::CompareResult* cmp,
+// When the window cannot be read it is looked up again (*window follows it).
+bool WaitForFrame(const std::string& display, unsigned long* window, const std::string& png, render::CompareResult* cmp,
                   render::RgbaImage* shot, std::chrono::milliseconds limit) {
   render::RgbaImage expected;
   std::string why;
   if (!render::ReadPng(png, &expected, &why)) return false;
   const render::CompareOptions options;
-  return WaitFor([&] { return Screenshot(display, window, shot) && (*cmp = render::CompareImages(expected, *shot, options)).same; },
-                 limit);
+  return WaitFor(
+      [&] {
+        if (!Screenshot(display, *window, shot)) {
+          *window = FindTuneWindow(display, false);
+          return false;
+        }
+        return (*cmp = render::CompareImages(expected, *shot, options)).same;
+      },
+      limit);
 }
 
 // Xvfb on a free display number; empty when it cannot start.
@@ -189,14 +218,12 @@ TEST(TuneWindow, DragSaveAndScreenshotUnderXvfb) {
   const std::string env = "DISPLAY=" + display + " ";
   Child tune("env " + env + Quote(BEAMS_EXE) + " tune " + Quote(window_dir + "/tune.json") + " -o " + Quote(window_dir) + " > " +
              Quote(dir + "/window.log") + " 2>&1");
-  const std::string wid_text =
-      Shell(env + "timeout 20 xdotool search --sync --onlyvisible --name 'beams tune' 2>/dev/null | head -n 1");
-  ASSERT_FALSE(wid_text.empty()) << "no window appeared; log:\n" << ReadText(dir + "/window.log");
-  const unsigned long wid = std::stoul(wid_text);
+  unsigned long wid = FindTuneWindow(display, true);
+  ASSERT_NE(wid, 0u) << "no window appeared; log:\n" << ReadText(dir + "/window.log");
   // the first frame is on the screen before the mouse moves.
   render::CompareResult first;
   render::RgbaImage first_shot;
-  ASSERT_TRUE(WaitForFrame(display, wid, headless_dir + "/start.png", &first, &first_shot, 20000ms))
+  ASSERT_TRUE(WaitForFrame(display, &wid, headless_dir + "/start.png", &first, &first_shot, 20000ms))
       << first.Describe(render::CompareOptions{}) << ReadText(dir + "/window.log");
 
   // the same press, moves and release as the headless replay, then the save key.
@@ -256,25 +283,24 @@ TEST(TuneWindow, ResizeLaysOutAgainAndCtrlCIsExit130) {
   const std::string env = "DISPLAY=" + display + " ";
   Child tune("env " + env + Quote(BEAMS_EXE) + " tune " + Quote(window_dir + "/tune.json") + " -o " + Quote(window_dir) + " > " +
              Quote(dir + "/window.log") + " 2>&1");
-  const std::string wid_text =
-      Shell(env + "timeout 20 xdotool search --sync --onlyvisible --name 'beams tune' 2>/dev/null | head -n 1");
-  ASSERT_FALSE(wid_text.empty()) << "no window appeared; log:\n" << ReadText(dir + "/window.log");
-  const std::string wid = std::to_string(std::stoul(wid_text));
+  unsigned long window = FindTuneWindow(display, true);
+  ASSERT_NE(window, 0u) << "no window appeared; log:\n" << ReadText(dir + "/window.log");
   render::CompareResult cmp;
   render::RgbaImage shot;
   std::string why;
-  ASSERT_TRUE(WaitForFrame(display, std::stoul(wid), headless_dir + "/start.png", &cmp, &shot, 20000ms))
+  ASSERT_TRUE(WaitForFrame(display, &window, headless_dir + "/start.png", &cmp, &shot, 20000ms))
       << cmp.Describe(render::CompareOptions{});
+  const std::string wid = std::to_string(window);
 
   // a new size: the window shows the frame the headless `resize` lays out.
   ASSERT_EQ(std::system((env + "xdotool windowsize " + wid + " 1100 700").c_str()), 0);
-  const bool resized = WaitForFrame(display, std::stoul(wid), headless_dir + "/resized.png", &cmp, &shot, 20000ms);
+  const bool resized = WaitForFrame(display, &window, headless_dir + "/resized.png", &cmp, &shot, 20000ms);
   EXPECT_TRUE(resized) << cmp.Describe(render::CompareOptions{}) << " (window " << shot.width << "x" << shot.height << ")";
   if (!resized) render::WritePng(dir + "/resized-screenshot.png", shot, &why);
 
   // an edit, on the screen once it is made; then Ctrl-C: exit 130, the edit kept.
   ASSERT_EQ(std::system((env + "xdotool key --window " + wid + " plus").c_str()), 0);
-  EXPECT_TRUE(WaitForFrame(display, std::stoul(wid), headless_dir + "/edited.png", &cmp, &shot, 20000ms))
+  EXPECT_TRUE(WaitForFrame(display, &window, headless_dir + "/edited.png", &cmp, &shot, 20000ms))
       << cmp.Describe(render::CompareOptions{});
   tune.Signal(SIGINT);
   EXPECT_EQ(tune.Wait(20000ms), 130) << ReadText(dir + "/window.log");
