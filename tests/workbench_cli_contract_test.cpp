@@ -135,7 +135,7 @@ const std::vector<Case>& Table() {
       {"optimize", How::kPlain, {"optimize", "@/in.cands.json", "-o", "/dev/full"}, 1, {"/dev/full: write failed"}},
       {"optimize", How::kPlain, {"optimize", "@/in.bad.json", "-o", "@/best.json"}, 2, kBadSceneMessage, "", "@/best.json"},
       {"optimize", How::kInterrupt, {"optimize", SourcePath("scenes/five_beacons.json"), "-o", "@/best.json"}, 130,
-       {"best placement found so far, @/best.json was not written"}, "optimum", "@/best.json"},
+       {"@/best.json was not written"}, "optimum", "@/best.json"},
       // triangulate
       {"triangulate", How::kPlain, {"triangulate", "--beacon", "0,0", "--beacon", "3,0", "--beacon", "0,2", "--bearing", "200",
                                     "--bearing", "330", "--bearing", "100"}, 0, {}},

@@ -104,7 +104,11 @@ TEST(Interrupt, OptimizeReportsTheBestSoFarAndWritesNoFile) {
                                    InterruptAfter(1.5));
   EXPECT_EQ(r.exit_code, 130) << r.err;
   EXPECT_NE(r.out.find("optimum"), std::string::npos) << r.out;
-  EXPECT_NE(r.err.find("best placement found so far, " + dir + "/best.json was not written"), std::string::npos) << r.err;
+  // a slow build may be interrupted before any placement met the constraints: said so.
+  const bool best = r.err.find("best placement found so far, " + dir + "/best.json was not written") != std::string::npos;
+  const bool none = r.err.find("no placement met the constraints yet (the optimum above breaks them), " + dir +
+                               "/best.json was not written") != std::string::npos;
+  EXPECT_TRUE(best != none) << r.err;
   EXPECT_TRUE(std::filesystem::is_empty(dir)) << "files left in " << dir;
   std::filesystem::remove_all(dir);
 }

@@ -85,7 +85,9 @@ int RunOptimize(const OptimizeOptions& opt) {
   });
   if (r.status == PlacementStatus::kInvalidRegion || r.status == PlacementStatus::kInvalidOptions)
     throw InputError(opt.scene_path + ": placement: " + r.message);
-  if (r.status != PlacementStatus::kOk) throw RuntimeFailure(opt.scene_path + ": " + r.message);
+  // an interrupt before any placement met the constraints still prints what was found.
+  if (r.status != PlacementStatus::kOk && !(r.stopped && r.status == PlacementStatus::kNoFeasible))
+    throw RuntimeFailure(opt.scene_path + ": " + r.message);
 
   const double improvement =
       r.original.feasible && r.original.objective_mm > 0.0 ? 100.0 * (1.0 - r.best.objective_mm / r.original.objective_mm) : NAN;
@@ -132,7 +134,9 @@ int RunOptimize(const OptimizeOptions& opt) {
   }
   WriteStdout(out);
   if (r.stopped)
-    return ReportInterrupted(progress.DoneText() + "; the optimum above is the best placement found so far" +
+    return ReportInterrupted(progress.DoneText() +
+                             (r.best.feasible ? "; the optimum above is the best placement found so far"
+                                              : "; no placement met the constraints yet (the optimum above breaks them)") +
                              (opt.out_path.empty() ? "" : ", " + opt.out_path + " was not written"));
   if (!opt.out_path.empty()) std::fprintf(stderr, "beams optimize: wrote %s\n", opt.out_path.c_str());
   if (!opt.render_path.empty()) {
