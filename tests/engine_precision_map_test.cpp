@@ -47,6 +47,20 @@ TEST(PrecisionMap, CellsMatchTheFullInverse) {
   }
 }
 
+// at a cell centre: the exact bearings and the plain predicted covariance (no bias term).
+struct CellPrediction {
+  bool ok = false;
+  std::vector<BearingObservation> observations;
+  PoseEstimate estimate;
+};
+CellPrediction PredictCell(const SceneDef& s, const Eigen::Vector2d& centre_m) {
+  CellPrediction c;
+  c.estimate.pose.pos_m = centre_m;
+  c.observations = PredictedObservations(s, c.estimate.pose);
+  c.ok = PredictCovariance(c.estimate.pose, c.observations, &c.estimate.covariance);
+  return c;
+}
+
 // with the bias kept (positioning.bias_correction "none") the cell is the full inverse plus
 // the systematic term of engine/pose.h (SystematicShift, AddSystematic); the RMS error is
 // the square root of the trace of the position block.
@@ -58,12 +72,11 @@ TEST(PrecisionMap, CellsCarryTheSystematicTermOfTheRemainingBias) {
   for (const auto& [i, j] : {std::pair{100, 70}, {3, 3}, {290, 190}, {150, 100}, {10, 190}}) {
     const size_t k = static_cast<size_t>(j) * m.nx + i;
     ASSERT_EQ(m.flags[k], kCellOk);
-    Pose2 pose;
-    pose.pos_m = m.CellCentre(i, j);
-    const std::vector<BearingObservation> obs = PredictedObservations(s, pose);
-    PoseEstimate e;
-    ASSERT_TRUE(PredictCovariance(pose, obs, &e.covariance));
-    e.pose = pose;
+    const CellPrediction cell = PredictCell(s, m.CellCentre(i, j));
+    ASSERT_TRUE(cell.ok);
+    const Pose2& pose = cell.estimate.pose;
+    const std::vector<BearingObservation>& obs = cell.observations;
+    PoseEstimate e = cell.estimate;
     const double trace_without = e.covariance.topLeftCorner<2, 2>().trace();
     std::vector<double> bias;
     for (const BearingObservation& o : obs) bias.push_back(BearingBias_rad(s, o.beacon, (o.beacon_m - pose.pos_m).norm()));
@@ -91,12 +104,11 @@ TEST(PrecisionMap, CalibratedCellsCarryOneSpreadTermPerBearing) {
   for (const auto& [i, j] : {std::pair{100, 70}, {3, 3}, {290, 190}, {150, 100}, {10, 190}}) {
     const size_t k = static_cast<size_t>(j) * m.nx + i;
     ASSERT_EQ(m.flags[k], kCellOk);
-    Pose2 pose;
-    pose.pos_m = m.CellCentre(i, j);
-    const std::vector<BearingObservation> obs = PredictedObservations(s, pose);
-    PoseEstimate e;
-    ASSERT_TRUE(PredictCovariance(pose, obs, &e.covariance));
-    e.pose = pose;
+    const CellPrediction cell = PredictCell(s, m.CellCentre(i, j));
+    ASSERT_TRUE(cell.ok);
+    const Pose2& pose = cell.estimate.pose;
+    const std::vector<BearingObservation>& obs = cell.observations;
+    PoseEstimate e = cell.estimate;
     std::vector<double> left;
     for (const BearingObservation& o : obs) left.push_back(RemainingBias_rad(s, o.beacon, (o.beacon_m - pose.pos_m).norm()));
     ASSERT_GT(*std::min_element(left.begin(), left.end()), 0.0);  // every window inside the calibration
