@@ -172,10 +172,11 @@ double Objective(PlacementObjective objective, const PrecisionMap& map, double c
 }
 
 // the search's view of one placement: its score (kInfeasible + violations when infeasible).
-class Scorer {
+class alignas(64) Scorer {
  public:
-  Scorer(const SceneDef& scene, PlacementObjective objective, double grid_m, double collision_margin_rad)
-      : scene_(scene), objective_(objective), eval_(scene_, MapOptions(scene_, grid_m, collision_margin_rad)) {
+  Scorer(const SceneDef& scene, PlacementObjective objective, double grid_m, double collision_margin_rad,
+         ThreadPool* pool)
+      : scene_(scene), objective_(objective), eval_(scene_, MapOptions(scene_, grid_m, collision_margin_rad), pool) {
     border_ = BorderPoints(scene, kSearchBorderSamplesPerM);
   }
 
@@ -230,16 +231,16 @@ struct Search {
   std::vector<std::vector<Eigen::Vector2d>> trials{};  // per thread
   std::vector<double> scores{};
 
-  // the scores of the placements x with beacon b at each of `spots` (NaN where skip[k]).
-  void ScoreAll(const std::vector<Eigen::Vector2d>& x, size_t b, const std::vector<Eigen::Vector2d>& spots,
-                const std::vector<bool>& skip) {
+  // the scores of the placements x with beacon beacons[k] at spots[k] (NaN where skip[k]).
+  void ScoreAll(const std::vector<Eigen::Vector2d>& x, const std::vector<size_t>& beacons,
+                const std::vector<Eigen::Vector2d>& spots, const std::vector<bool>& skip) {
     trials.resize(scorers.size());
     scores.assign(spots.size(), NAN);
     pool.For(spots.size(), [&](size_t k, int w) {
       if (skip[k]) return;
       std::vector<Eigen::Vector2d>& y = trials[static_cast<size_t>(w)];
       y = x;
-      y[b] = spots[k];
+      y[beacons[k]] = spots[k];
       scores[k] = scorers[static_cast<size_t>(w)]->Score(y);
     });
   }
@@ -247,11 +248,13 @@ struct Search {
   // coordinate descent over the candidates, from `x` (score `*score`).
   void Descend(std::vector<Eigen::Vector2d>* x, double* score, int max_sweeps) {
     std::vector<bool> skip(candidates.size());
+    std::vector<size_t> beacon(candidates.size());
     for (int sweep = 0; sweep < max_sweeps; ++sweep) {
       bool improved = false;
       for (size_t b = 0; b < x->size(); ++b) {
         for (size_t k = 0; k < candidates.size(); ++k) skip[k] = Occupied(*x, candidates[k], b);
-        ScoreAll(*x, b, candidates, skip);
+        beacon.assign(candidates.size(), b);
+        ScoreAll(*x, beacon, candidates, skip);
         Eigen::Vector2d best = (*x)[b];
         for (size_t k = 0; k < candidates.size(); ++k) {
           if (!keep_going()) {
@@ -272,45 +275,52 @@ struct Search {
     }
   }
 
-  // shrinking pattern search in the region's own coordinates: the first of the four moves
-  // that improves is taken; as many moves as threads are scored at once (from the same
-  // placement; those after a taken move are scored again from the new one).
+  // shrinking pattern search in the region's own coordinates: each beacon's four moves in
+  // turn, the first that improves taken; the pass repeats while one was, then the step
+  // halves. The next tries in that order (across beacons, passes and steps), as many as
+  // threads, are scored at once from the same placement; those after a taken move are
+  // scored again from the new one, so every decision is the sequential search's.
   void Polish(std::vector<Eigen::Vector2d>* x, double* score, double step_m) {
     if (def.region == PlacementRegion::kCandidates) return;
-    const int batch = pool.threads();
+    struct Try {
+      double step_m;
+      size_t index;   // beacon index / 4, direction index % 4
+      bool improved;  // a move of this pass was taken before this try
+    };
+    const size_t per_pass = 4 * x->size();
+    auto after = [&](Try t) {
+      if (++t.index < per_pass) return t;
+      if (!t.improved) t.step_m *= 0.5;
+      return Try{t.step_m, 0, false};
+    };
+    auto finished = [](const Try& t) { return t.step_m < kFinestStep_m * (1.0 - 1e-9); };
+    const size_t batch = static_cast<size_t>(pool.threads());
+    std::vector<Try> tries;
+    std::vector<size_t> beacons;
     std::vector<Eigen::Vector2d> moves;
-    std::vector<bool> skip;
-    for (double step = step_m; step >= kFinestStep_m * (1.0 - 1e-9); step *= 0.5) {
-      bool improved = true;
-      while (improved) {
-        improved = false;
-        for (size_t b = 0; b < x->size(); ++b) {
-          int dir = 0;
-          while (dir < 4) {
-            const int end = std::min(4, dir + batch);
-            moves.assign(static_cast<size_t>(end - dir), Eigen::Vector2d::Zero());
-            skip.assign(moves.size(), true);
-            for (int d = dir; d < end; ++d) {
-              const size_t k = static_cast<size_t>(d - dir);
-              skip[k] = !Move((*x)[b], d, step, &moves[k]) || Occupied(*x, moves[k], b);
-            }
-            ScoreAll(*x, b, moves, skip);
-            int next = end;
-            for (int d = dir; d < end; ++d) {
-              if (!keep_going()) return;
-              const size_t k = static_cast<size_t>(d - dir);
-              if (skip[k]) continue;
-              ++evaluations;
-              if (scores[k] < *score * (1.0 - 1e-12)) {
-                *score = scores[k];
-                (*x)[b] = moves[k];
-                improved = true;
-                next = d + 1;
-                break;
-              }
-            }
-            dir = next;
-          }
+    Try next{step_m, 0, false};
+    while (!finished(next)) {
+      // the next tries that stay in the region and off the other beacons.
+      tries.clear();
+      beacons.clear();
+      moves.clear();
+      for (; !finished(next) && tries.size() < batch; next = after(next)) {
+        const size_t b = next.index / 4;
+        Eigen::Vector2d m;
+        if (!Move((*x)[b], static_cast<int>(next.index % 4), next.step_m, &m) || Occupied(*x, m, b)) continue;
+        tries.push_back(next);
+        beacons.push_back(b);
+        moves.push_back(m);
+      }
+      ScoreAll(*x, beacons, moves, std::vector<bool>(moves.size(), false));
+      for (size_t k = 0; k < moves.size(); ++k) {
+        if (!keep_going()) return;
+        ++evaluations;
+        if (scores[k] < *score * (1.0 - 1e-12)) {
+          *score = scores[k];
+          (*x)[beacons[k]] = moves[k];
+          next = after(Try{tries[k].step_m, tries[k].index, true});
+          break;
         }
       }
     }
@@ -451,7 +461,7 @@ PlacementScore ScoreOn(const SceneDef& scene, const std::vector<Eigen::Vector2d>
                        PlacementObjective objective, double grid_m, double collision_margin_rad, ThreadPool* pool) {
   const SceneDef s = WithBeacons(scene, beacons_m);
   PlacementScore score;
-  const PrecisionEvaluator eval(s, Scorer::MapOptions(s, grid_m, collision_margin_rad));
+  const PrecisionEvaluator eval(s, Scorer::MapOptions(s, grid_m, collision_margin_rad), pool);
   PrecisionMap map;
   eval.Compute(beacons_m.data(), &map, pool);
   score.summary = map.summary;
@@ -567,9 +577,10 @@ PlacementResult OptimizePlacement(const SceneDef& scene, const PlacementOptions&
   work = WithBeacons(work, start);
 
   ThreadPool pool(options.threads);
+  // one scorer per thread, copies of the first (its tables built on the pool).
   std::vector<std::unique_ptr<Scorer>> scorers;
-  for (int w = 0; w < pool.threads(); ++w)
-    scorers.push_back(std::make_unique<Scorer>(work, options.objective, options.search_grid_m, options.collision_margin_rad));
+  scorers.push_back(std::make_unique<Scorer>(work, options.objective, options.search_grid_m, options.collision_margin_rad, &pool));
+  while (static_cast<int>(scorers.size()) < pool.threads()) scorers.push_back(std::make_unique<Scorer>(*scorers.front()));
   // progress: the starts searched so far, of starts_total.
   int64_t starts_done = 0, starts_total = 1;
   bool stopped = false;

@@ -42,7 +42,7 @@ PrecisionMapOptions PrecisionMapOptionsFrom(const SceneDef& scene) {
   return o;
 }
 
-PrecisionEvaluator::PrecisionEvaluator(const SceneDef& scene, const PrecisionMapOptions& options)
+PrecisionEvaluator::PrecisionEvaluator(const SceneDef& scene, const PrecisionMapOptions& options, ThreadPool* pool)
     : options_(options) {
   nx_ = static_cast<int>(GridCellsAlong(scene.table.width_m, options.cell_m));
   ny_ = static_cast<int>(GridCellsAlong(scene.table.height_m, options.cell_m));
@@ -52,29 +52,37 @@ PrecisionEvaluator::PrecisionEvaluator(const SceneDef& scene, const PrecisionMap
   const size_t nb = scene.beacons.size();
   max_range_m_.resize(nb);
   table_step_m_.resize(nb);
+  for (size_t b = 0; b < nb; ++b) {
+    max_range_m_[b] = MaxRange_m(scene.sensor, scene.beacons[b].power_w);
+    table_step_m_[b] = max_range_m_[b] / kTableSize;
+  }
   weight_table_.assign(nb, std::vector<double>(kTableSize + 1));
   half_table_.assign(nb, std::vector<double>(kTableSize + 1));
-  bias_table_.assign(nb, {});
+  bias_table_.assign(nb, std::vector<double>(kTableSize + 1));
   independent_bias_ = scene.positioning.bias_correction == BiasCorrection::kCalibration;
   max_half_rad_.resize(nb);
-  // per beacon: the weight 1 / variance and the half window at k * step, k = 0..N.
-  for (size_t b = 0; b < nb; ++b) {
-    const double range = MaxRange_m(scene.sensor, scene.beacons[b].power_w);
-    max_range_m_[b] = range;
-    table_step_m_[b] = range / kTableSize;
-    for (int k = 0; k <= kTableSize; ++k) {
-      const double d = std::min(k * table_step_m_[b], range * (1.0 - 1e-9));
+  // per beacon: the weight 1 / variance, the half window and the bias the correction leaves
+  // (engine/pose.h) at k * step, k = 0..N, in blocks of samples (each written by one
+  // iteration: the same tables on any number of threads).
+  constexpr size_t kBlock = 256;
+  const size_t blocks_per_beacon = (kTableSize + kBlock) / kBlock;
+  auto fill = [&](size_t job, int) {
+    const size_t b = job / blocks_per_beacon;
+    const int first = static_cast<int>((job % blocks_per_beacon) * kBlock);
+    const int last = std::min(kTableSize, first + static_cast<int>(kBlock) - 1);
+    for (int k = first; k <= last; ++k) {
+      const double d = std::min(k * table_step_m_[b], max_range_m_[b] * (1.0 - 1e-9));
       weight_table_[b][k] = 1.0 / ObservationVariance_rad2(model, static_cast<int>(b), d);
       half_table_[b][k] = HalfWindow_rad(scene.sensor, scene.beacons[b].power_w, d);
+      bias_table_[b][k] = RemainingBias_rad(model, static_cast<int>(b), d);
     }
-    // the bias the correction leaves (engine/pose.h), kept only when it is not 0 everywhere.
-    std::vector<double> bias(kTableSize + 1);
-    bool biased = false;
-    for (int k = 0; k <= kTableSize; ++k) {
-      bias[k] = RemainingBias_rad(model, static_cast<int>(b), std::min(k * table_step_m_[b], range * (1.0 - 1e-9)));
-      biased = biased || bias[k] != 0.0;
-    }
-    if (biased) bias_table_[b] = std::move(bias);
+  };
+  if (pool) pool->For(nb * blocks_per_beacon, fill);
+  else
+    for (size_t job = 0; job < nb * blocks_per_beacon; ++job) fill(job, 0);
+  for (size_t b = 0; b < nb; ++b) {
+    // a bias table is kept only when it is not 0 everywhere.
+    if (std::all_of(bias_table_[b].begin(), bias_table_[b].end(), [](double v) { return v == 0.0; })) bias_table_[b].clear();
     max_half_rad_[b] = half_table_[b][0];
   }
   // per pair: the cosine of the widest gap at which their windows could merge.
@@ -275,11 +283,11 @@ PrecisionSummary Summarise(const PrecisionMap& map, double threshold_m, std::vec
 }
 
 PrecisionMap ComputePrecisionMap(const SceneDef& scene, const PrecisionMapOptions& options, int threads) {
-  const PrecisionEvaluator eval(scene, options);
+  ThreadPool pool(threads);
+  const PrecisionEvaluator eval(scene, options, &pool);
   std::vector<Eigen::Vector2d> beacons;
   for (const BeaconDef& b : scene.beacons) beacons.push_back(b.pos_m);
   PrecisionMap map;
-  ThreadPool pool(threads);
   eval.Compute(beacons.data(), &map, &pool);
   return map;
 }

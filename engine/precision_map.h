@@ -87,10 +87,11 @@ struct PrecisionMap {
 
 // the per-cell prediction, reusable without allocation (the placement optimiser calls it
 // thousands of times with moved beacons): tables of weight and half window vs distance
-// per beacon, built once. At most 64 beacons per cell are considered.
+// per beacon, built once (spread over `pool` when given: the same tables on any number of
+// threads). At most 64 beacons per cell are considered.
 class PrecisionEvaluator {
  public:
-  PrecisionEvaluator(const SceneDef& scene, const PrecisionMapOptions& options);
+  PrecisionEvaluator(const SceneDef& scene, const PrecisionMapOptions& options, ThreadPool* pool = nullptr);
 
   // one cell at `p` with the beacons at `beacons_m` (as many as the scene has, same order):
   // returns the flags and writes the semi-major axis (m), heading sigma (rad) and, when

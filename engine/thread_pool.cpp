@@ -1,8 +1,28 @@
 #include "engine/thread_pool.h"
 
 #include <algorithm>
+#include <chrono>
 
 namespace beams {
+
+namespace {
+
+// how long a thread polls for the next loop (a worker) or for the others to finish (the
+// caller) before it sleeps: waking a sleeping thread takes tens of microseconds here, as
+// long as a pattern-search step's whole loop.
+constexpr std::chrono::microseconds kPoll{200};
+
+// returns once done() holds or kPoll has passed.
+template <class Done>
+void Poll(Done done) {
+  const auto until = std::chrono::steady_clock::now() + kPoll;
+  do {
+    for (int k = 0; k < 64; ++k)
+      if (done()) return;
+  } while (std::chrono::steady_clock::now() < until);
+}
+
+}  // namespace
 
 int ResolveThreads(int threads) {
   if (threads > 0) return threads;
@@ -37,6 +57,7 @@ void ThreadPool::For(size_t count, const std::function<void(size_t, int)>& fn) {
   }
   start_.notify_all();
   Run(0);
+  Poll([&] { return busy_.load() == 0; });
   std::unique_lock<std::mutex> lock(mutex_);
   done_.wait(lock, [&] { return busy_ == 0; });
   job_ = nullptr;
@@ -45,6 +66,7 @@ void ThreadPool::For(size_t count, const std::function<void(size_t, int)>& fn) {
 void ThreadPool::Work(int worker) {
   uint64_t seen = 0;
   while (true) {
+    Poll([&] { return generation_.load() != seen; });
     {
       std::unique_lock<std::mutex> lock(mutex_);
       start_.wait(lock, [&] { return stop_ || generation_ != seen; });

@@ -39,9 +39,10 @@ class ThreadPool {
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable start_, done_;
-  uint64_t generation_ = 0;
+  // written under mutex_, read also without it while a thread polls before it sleeps.
+  std::atomic<uint64_t> generation_{0};
   bool stop_ = false;
-  int busy_ = 0;
+  std::atomic<int> busy_{0};
   const std::function<void(size_t, int)>* job_ = nullptr;
   size_t count_ = 0;
   std::atomic<size_t> next_{0};

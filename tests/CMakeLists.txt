@@ -53,6 +53,7 @@ add_executable(beams_engine_tests
   engine_statistics_test.cpp
   engine_study_test.cpp
   engine_sweep_test.cpp
+  engine_thread_pool_test.cpp
   engine_track_test.cpp
   engine_trajectory_test.cpp
 )
