@@ -172,7 +172,7 @@ double Objective(PlacementObjective objective, const PrecisionMap& map, double c
 }
 
 // the search's view of one placement: its score (kInfeasible + violations when infeasible).
-class alignas(64) Scorer {
+class Scorer {
  public:
   Scorer(const SceneDef& scene, PlacementObjective objective, double grid_m, double collision_margin_rad,
          ThreadPool* pool)
