@@ -13,6 +13,7 @@ add_library(beams_onboard_headers_check OBJECT onboard_headers_test.cpp)
 target_include_directories(beams_onboard_headers_check PRIVATE ${PROJECT_SOURCE_DIR}/engine/onboard)
 target_link_libraries(beams_onboard_headers_check PRIVATE Eigen3::Eigen GTest::gtest beams_warnings)
 add_executable(beams_onboard_tests
+  onboard_calibration_test.cpp
   onboard_capture_test.cpp
   onboard_code_test.cpp
   onboard_decoder_test.cpp

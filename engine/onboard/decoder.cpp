@@ -10,6 +10,13 @@ namespace beams {
 
 namespace {
 
+// std::nearbyint(x) in the default rounding mode (ties to even), without the library call
+// (baseline x86-64 has no rounding instruction): below 2^51 adding 1.5 * 2^52 rounds x.
+inline double NearestWhole(double x) {
+  constexpr double kShift = 0x1.8p52;
+  return std::abs(x) < 0x1p51 ? (x + kShift) - kShift : std::nearbyint(x);
+}
+
 // a run length in bits, or 0 when the duration fits no whole number of bits.
 int ClassifyBits(double duration_ticks, double bit_ticks, double tolerance) {
   const double n = std::nearbyint(duration_ticks / bit_ticks);
@@ -109,17 +116,16 @@ Decoder::Decoder(DecoderDef def) : def_(std::move(def)) {
   const double covered_ticks = std::min((longest_run + 2.0) * def_.bit_ticks, 65536.0);
   bits_of_ticks_.resize(static_cast<size_t>(covered_ticks) + 1);
   for (size_t t = 0; t < bits_of_ticks_.size(); ++t) bits_of_ticks_[t] = ClassifyTicks(static_cast<int64_t>(t));
+  // the difference of two edges: sqrt(2) sigma; two latched ticks: under one tick apart.
+  for (bool rising : {false, true}) {
+    const double sigma_ticks = rising ? def_.rise_jitter_ticks : def_.fall_jitter_ticks;
+    grid_tolerance_bits_[rising] = (def_.grid_sigmas * std::sqrt(2.0) * sigma_ticks + 1.0) / def_.bit_ticks;
+  }
   edges_.reserve(256);
 }
 
 int Decoder::ClassifyTicks(int64_t ticks) const {
   return ClassifyBits(static_cast<double>(ticks), def_.bit_ticks, def_.bit_tolerance);
-}
-
-double Decoder::GridTolerance_bits(bool rising) const {
-  // the difference of two edges: sqrt(2) sigma; two latched ticks: under one tick apart.
-  const double sigma_ticks = rising ? def_.rise_jitter_ticks : def_.fall_jitter_ticks;
-  return (def_.grid_sigmas * std::sqrt(2.0) * sigma_ticks + 1.0) / def_.bit_ticks;
 }
 
 double Decoder::OffGrid_bits(size_t bursts, double* at_bits, double* allowed_bits) const {
@@ -128,12 +134,12 @@ double Decoder::OffGrid_bits(size_t bursts, double* at_bits, double* allowed_bit
   // first edge, so that a receiver that lengthens every burst moves no edge off its grid.
   double worst = -1.0;
   for (size_t first : {size_t{1}, size_t{2}}) {
-    const double tolerance = GridTolerance_bits(first == 2);
+    const double tolerance = grid_tolerance_bits_[first == 2];
     const size_t last = first == 1 ? 2 * bursts - 3 : 2 * bursts - 2;
     for (size_t k = first + 2; k <= last; k += 2) {
       const double bits = static_cast<double>(edges_[k] - edges_[first]) / def_.bit_ticks;
       const double allowed = tolerance + 1e-6 * def_.clock_drift_ppm * bits;
-      const double off = std::abs(bits - std::nearbyint(bits)) - allowed;
+      const double off = std::abs(bits - NearestWhole(bits)) - allowed;
       if (off > worst) {
         worst = off;
         *at_bits = static_cast<double>(edges_[k] - edges_[0]) / def_.bit_ticks;

@@ -115,8 +115,6 @@ class Decoder {
   // DecoderDef allows, in bits (<= 0: every edge on the grid); *at_bits: where it is, from
   // the window's first edge, *allowed_bits: the tolerance it exceeds.
   double OffGrid_bits(size_t bursts, double* at_bits, double* allowed_bits) const;
-  // the grid tolerance of a polarity (rising or falling edges), in bits, before drift.
-  double GridTolerance_bits(bool rising) const;
 
   // a gap, the burst after it and the next gap, at `offset` in the runs of `code`.
   struct Pattern {
@@ -130,6 +128,8 @@ class Decoder {
   std::vector<Pattern> patterns_;        // grouped by burst length, table order within
   std::vector<uint32_t> burst_first_;    // patterns_ of burst length b: [first[b], first[b + 1])
   std::vector<int32_t> bits_of_ticks_;   // Classify of every duration below its size
+  // the bit-grid tolerance of falling [0] and rising [1] edges, in bits, before drift.
+  double grid_tolerance_bits_[2] = {0.0, 0.0};
   std::vector<int64_t> edges_;  // r1 f1 r2 f2 ... of the open window
   int last_level_ = 0;
   int64_t last_tick_ = INT64_MIN;
