@@ -159,8 +159,15 @@ WindowEnd RunWindow(TuneView& view, const std::string& title, std::string* why) 
   while (!quit && !g_stop.load()) {
     SDL_Event e;
     bool expose = false;
-    // wait for input, briefly while the optimizer works or its answer is animated.
-    int got = SDL_WaitEventTimeout(&e, view.busy() ? 10 : 100);
+    // poll for input, and sleep a little when none came (1 ms while the optimizer works or
+    // its answer is animated). Not SDL_WaitEventTimeout: SDL 2.26 wakes its own wait with
+    // events it sends to the window over a second X connection, and one sent after the
+    // window is gone is an X error that ends the process with exit 1.
+    int got = SDL_PollEvent(&e);
+    if (!got) {
+      SDL_Delay(view.busy() ? 1 : 10);
+      got = SDL_PollEvent(&e);
+    }
     while (got) {
       if (e.type == SDL_QUIT) {
         quit = true;
