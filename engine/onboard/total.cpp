@@ -6,6 +6,7 @@
 #include <cmath>
 #include <bit>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include "units.h"
@@ -14,11 +15,93 @@ namespace beams {
 
 namespace {
 
-// two lanes of doubles (GCC and Clang vector extensions: SSE2 on x86-64) and their bits;
-// every helper below takes a double or a V2, so that the one-pose and the two-pose paths
-// run the same operations in the same order (the same numbers).
+// two lanes of doubles (GCC and Clang vector extensions: SSE2 on x86-64) and their bits.
 using V2 = double __attribute__((vector_size(16)));
 using U2 = uint64_t __attribute__((vector_size(16)));
+
+// two values of a lane type, for two poses at once: a pair of what one pose keeps in the
+// two lanes of a V2 (the x and y of a vector, or the 12 and 23 of a bearing difference).
+// Every helper below takes a double or a V2 and a V2 or a Two<V2> alike, so that the
+// one-pose and the two-pose paths run the same operations on every value (the same numbers).
+template <class L>
+struct Two {
+  L a, b;
+};
+template <class L>
+Two<L> operator+(Two<L> p, Two<L> q) {
+  return {p.a + q.a, p.b + q.b};
+}
+template <class L>
+Two<L> operator-(Two<L> p, Two<L> q) {
+  return {p.a - q.a, p.b - q.b};
+}
+template <class L>
+Two<L> operator*(Two<L> p, Two<L> q) {
+  return {p.a * q.a, p.b * q.b};
+}
+template <class L>
+Two<L> operator&(Two<L> p, Two<L> q) {
+  return {p.a & q.a, p.b & q.b};
+}
+template <class L>
+Two<L> operator-(Two<L> p) {
+  return {-p.a, -p.b};
+}
+
+// the pair of a lane type: V2 for one pose, Two<V2> for two.
+template <class T>
+struct PairOf {
+  using type = Two<T>;
+};
+template <>
+struct PairOf<double> {
+  using type = V2;
+};
+template <>
+struct PairOf<uint64_t> {
+  using type = U2;
+};
+template <class T>
+using Pair = typename PairOf<T>::type;
+
+inline double Lane0(V2 p) { return p[0]; }
+inline double Lane1(V2 p) { return p[1]; }
+inline uint64_t Lane0(U2 p) { return p[0]; }
+inline uint64_t Lane1(U2 p) { return p[1]; }
+template <class L>
+L Lane0(Two<L> p) {
+  return p.a;
+}
+template <class L>
+L Lane1(Two<L> p) {
+  return p.b;
+}
+inline V2 Pack(double a, double b) { return V2{a, b}; }
+inline Two<V2> Pack(V2 a, V2 b) { return {a, b}; }
+inline V2 Splat(double x) { return V2{x, x}; }
+inline Two<V2> Splat(V2 x) { return {x, x}; }
+// {p0, q0}, {p1, q1} and {p1, p0}.
+inline V2 Lo(V2 p, V2 q) { return __builtin_shufflevector(p, q, 0, 2); }
+inline V2 Hi(V2 p, V2 q) { return __builtin_shufflevector(p, q, 1, 3); }
+inline V2 Swap(V2 p) { return __builtin_shufflevector(p, p, 1, 0); }
+template <class L>
+Two<L> Lo(Two<L> p, Two<L> q) {
+  return {p.a, q.a};
+}
+template <class L>
+Two<L> Hi(Two<L> p, Two<L> q) {
+  return {p.b, q.b};
+}
+template <class L>
+Two<L> Swap(Two<L> p) {
+  return {p.b, p.a};
+}
+// {-p1, p0}: the vector turned by a quarter turn.
+template <class P>
+P Perp(P p) {
+  const P s = Swap(p);
+  return Pack(-Lane0(s), Lane1(s));
+}
 
 inline uint64_t Bits(double x) { return std::bit_cast<uint64_t>(x); }
 inline double Real(uint64_t b) { return std::bit_cast<double>(b); }
@@ -34,43 +117,59 @@ U SignMask(U bits) {
 // all ones where a < b.
 inline uint64_t Less(double a, double b) { return uint64_t{0} - static_cast<uint64_t>(a < b); }
 inline U2 Less(V2 a, V2 b) { return std::bit_cast<U2>(a < b); }
+inline Two<U2> Less(Two<V2> a, Two<V2> b) { return {Less(a.a, b.a), Less(a.b, b.b)}; }
 inline uint64_t LessEq(double a, double b) { return uint64_t{0} - static_cast<uint64_t>(a <= b); }
 inline U2 LessEq(V2 a, V2 b) { return std::bit_cast<U2>(a <= b); }
 // std::max, std::min and std::abs: (a < b) ? b : a, (b < a) ? b : a, the sign bit cleared.
 inline double Max(double a, double b) { return std::max(a, b); }
 inline double Min(double a, double b) { return std::min(a, b); }
 inline double Abs(double x) { return std::abs(x); }
-inline V2 Max(V2 a, V2 b) {
-  const U2 m = Less(a, b);
-  return Real((Bits(b) & m) | (Bits(a) & ~m));
-}
-inline V2 Min(V2 a, V2 b) {
-  const U2 m = Less(b, a);
-  return Real((Bits(b) & m) | (Bits(a) & ~m));
-}
+inline V2 Max(V2 a, V2 b) { return a < b ? b : a; }
+inline V2 Min(V2 a, V2 b) { return b < a ? b : a; }
 inline V2 Abs(V2 x) { return Real(Bits(x) & ~kSignBit); }
+inline Two<V2> Abs(Two<V2> x) { return {Abs(x.a), Abs(x.b)}; }
+
+// a constant table seen through a pointer the compiler cannot follow: GCC 12 builds every
+// splatted vector constant from a scalar load and a shuffle (two instructions); an entry of
+// the table is one memory operand.
+template <class E>
+const E* Opaque(const E* table) {
+  asm("" : "+r"(table));
+  return table;
+}
 
 // sin and cos of two angles at once (packed), to within an ulp or two for |x| < 1e6:
 // x = n pi/2 + r with |r| <= pi/4 (pi/2 in two parts, Cody-Waite), then the Taylor series
 // of sin to r^15 and of cos to r^16 (truncation below 7e-17 on |r| <= pi/4), by Estrin's
 // scheme, and the quadrant of n, without branches (random bearings would mispredict them).
 [[gnu::always_inline]] inline void SinCos2(V2 x, V2* s, V2* c) {
-  constexpr double kPio2Hi = 1.57079632673412561417e+00;  // first 33 bits of pi/2
-  constexpr double kPio2Lo = 6.07710050650619224932e-11;  // pi/2 - kPio2Hi
-  constexpr double kTwoOverPi = 0.636619772367581343076;
-  // round to nearest by the 1.5 * 2^52 shift (exact for |x| < 2^50): the low bits of the
-  // shifted sum are n in two's complement.
-  constexpr double kShift = 6755399441055744.0;
-  const V2 shifted = x * kTwoOverPi + kShift;
-  const V2 n = shifted - kShift;
-  const V2 r = (x - n * kPio2Hi) - n * kPio2Lo;
+  // first 33 bits of pi/2, pi/2 minus those, 2/pi; the round to nearest by the 1.5 * 2^52
+  // shift (exact for |x| < 2^50): the low bits of the shifted sum are n in two's complement.
+  // sin r / r = sum (-z)^k / (2k+1)!, cos r = sum (-z)^k / (2k)!, k = 0..7 / 0..8, each
+  // c - z k as c + z (-k) (the same number; one instruction fewer).
+  enum { kPio2Hi, kPio2Lo, kTwoOverPi, kShift, kOne, kS3, kS5, kS7, kS9, kS11, kS13, kS15,
+         kHalf, kC4, kC6, kC8, kC10, kC12, kC14, kC16, kCount };
+  static constexpr double kValue[kCount] = {
+      1.57079632673412561417e+00, 6.07710050650619224932e-11, 0.636619772367581343076, 6755399441055744.0,
+      1.0, -1.0 / 6, 1.0 / 120, -1.0 / 5040, 1.0 / 362880, -1.0 / 39916800, 1.0 / 6227020800, -1.0 / 1307674368000,
+      -0.5, 1.0 / 24, -1.0 / 720, 1.0 / 40320, -1.0 / 3628800, 1.0 / 479001600, -1.0 / 87178291200,
+      1.0 / 20922789888000};
+  static constexpr struct alignas(16) Table {
+    V2 v[kCount];
+  } kTable = [] {
+    Table t{};
+    for (int i = 0; i < kCount; ++i) t.v[i] = V2{kValue[i], kValue[i]};
+    return t;
+  }();
+  const V2* k = Opaque(kTable.v);
+  const V2 shifted = x * k[kTwoOverPi] + k[kShift];
+  const V2 n = shifted - k[kShift];
+  const V2 r = (x - n * k[kPio2Hi]) - n * k[kPio2Lo];
   const V2 z = r * r, z2 = z * z, z4 = z2 * z2;
-  // sin r / r = sum (-z)^k / (2k+1)!, cos r = sum (-z)^k / (2k)!, k = 0..7 / 0..8.
-  const V2 ps = ((1.0 - z * (1.0 / 6)) + z2 * (1.0 / 120 - z * (1.0 / 5040))) +
-                z4 * ((1.0 / 362880 - z * (1.0 / 39916800)) + z2 * (1.0 / 6227020800 - z * (1.0 / 1307674368000)));
-  const V2 pc = ((1.0 - z * 0.5) + z2 * (1.0 / 24 - z * (1.0 / 720))) +
-                z4 * ((1.0 / 40320 - z * (1.0 / 3628800)) + z2 * (1.0 / 479001600 - z * (1.0 / 87178291200)) +
-                      z4 * (1.0 / 20922789888000));
+  const V2 ps = ((k[kOne] + z * k[kS3]) + z2 * (k[kS5] + z * k[kS7])) +
+                z4 * ((k[kS9] + z * k[kS11]) + z2 * (k[kS13] + z * k[kS15]));
+  const V2 pc = ((k[kOne] + z * k[kHalf]) + z2 * (k[kC4] + z * k[kC6])) +
+                z4 * ((k[kC8] + z * k[kC10]) + z2 * (k[kC12] + z * k[kC14]) + z4 * k[kC16]);
   const V2 sr = r * ps;
   // odd quadrants swap sine and cosine, quadrants 2-3 negate the sine, 1-2 the cosine.
   const U2 q = Bits(shifted);
@@ -79,22 +178,36 @@ inline V2 Abs(V2 x) { return Real(Bits(x) & ~kSignBit); }
   *s = Real(((bs & ~swap) | (bc & swap)) ^ ((q & 2) << 62));
   *c = Real(((bc & ~swap) | (bs & swap)) ^ (((q + 1) & 2) << 62));
 }
+inline void SinCos(V2 x, V2* s, V2* c) { SinCos2(x, s, c); }
+inline void SinCos(Two<V2> x, Two<V2>* s, Two<V2>* c) {
+  SinCos2(x.a, &s->a, &c->a);
+  SinCos2(x.b, &s->b, &c->b);
+}
 
 // the k/8 nearest lo / hi (from a single-precision ratio: an error there only makes the
 // reduced argument a little larger; 0 at the origin) and atan(k/8).
 inline void NearestEighth(double lo, double hi, double* ck, double* atan_k) {
-  static constexpr double kAtanK8[9] = {0.0, 0.12435499454676144, 0.24497866312686414, 0.35877067027057225,
-                                        0.46364760900080609, 0.55859931534356244, 0.64350110879328437,
-                                        0.71882999962162453, 0.78539816339744828};
+  // k = 0..8, and 9 for k = 0 again.
+  static constexpr double kEighths[10] = {0.0, 0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875, 1.0, 0.0};
+  static constexpr double kAtanK8[10] = {0.0, 0.12435499454676144, 0.24497866312686414, 0.35877067027057225,
+                                         0.46364760900080609, 0.55859931534356244, 0.64350110879328437,
+                                         0.71882999962162453, 0.78539816339744828, 0.0};
   const float hf = static_cast<float>(hi);
   const float eighths = 8.0f * static_cast<float>(lo) / std::max(hf, std::numeric_limits<float>::min()) + 0.5f;
-  // in [0.5, 8.5] but for a NaN or an infinity (a lane Total answers alone).
-  const int k = eighths >= 0.5f && eighths <= 8.5f ? static_cast<int>(eighths) : 0;
-  *ck = 0.125 * k;
+  // in [0.5, 8.5] but for an infinity or a NaN (8 lo beyond the float range, a NaN or an
+  // infinite lo or hi): the bits of a float >= 0 grow with it, and a NaN's are above an
+  // infinity's, so their minimum with those of 9 leaves [0.5, 8.5] and takes the rest to 9.
+  const uint32_t bits = std::min(std::bit_cast<uint32_t>(eighths), std::bit_cast<uint32_t>(9.0f));
+  const int k = static_cast<int>(std::bit_cast<float>(bits));
+  *ck = kEighths[k];
   *atan_k = kAtanK8[k];
 }
-inline void NearestEighth(V2 lo, V2 hi, V2* ck, V2* atan_k) {
-  for (int i = 0; i < 2; ++i) {
+// the first `lanes` lanes of two (the rest 0).
+template <int kLanes>
+void NearestEighth(V2 lo, V2 hi, V2* ck, V2* atan_k) {
+  *ck = V2{};
+  *atan_k = V2{};
+  for (int i = 0; i < kLanes; ++i) {
     double c = 0.0, a = 0.0;
     NearestEighth(lo[i], hi[i], &c, &a);
     (*ck)[i] = c;
@@ -102,113 +215,186 @@ inline void NearestEighth(V2 lo, V2 hi, V2* ck, V2* atan_k) {
   }
 }
 
-// atan2 to within an ulp or two, without branches: the ratio t = min/max in [0, 1] is
-// reduced by the nearest k/8, atan t = atan(k/8) + atan u with u = (min - max k/8) /
-// (max + min k/8), |u| <= 1/16, whose Taylor series to u^11 is exact to 2e-17; then the
-// octant by sign flips.
-template <class T>
-[[gnu::always_inline]] inline T Atan2(T y, T x) {
-  const T ax = Abs(x), ay = Abs(y);
-  const T hi = Max(ax, ay), lo = Min(ax, ay);
-  T ck{}, atan_k{};
-  NearestEighth(lo, hi, &ck, &atan_k);
-  const T den = hi + ck * lo;
-  const T tiny = T{} + std::numeric_limits<double>::min();
-  const T u = (lo - ck * hi) / Max(den, tiny);  // 0 at the origin
-  const T z = u * u, z2 = z * z;
-  const T p = (1.0 - z * (1.0 / 3)) + z2 * ((1.0 / 5 - z * (1.0 / 7)) + z2 * (1.0 / 9 - z * (1.0 / 11)));
-  T a = atan_k + u * p;
+// atan2 to within an ulp or two, without branches, in the first `lanes` lanes: the ratio
+// t = min/max in [0, 1] is reduced by the nearest k/8, atan t = atan(k/8) + atan u with
+// u = (min - max k/8) / (max + min k/8), |u| <= 1/16, whose Taylor series to u^11 is exact
+// to 2e-17 (c - z k written c + z (-k)); then the octant by sign flips.
+template <int kLanes>
+[[gnu::always_inline]] inline V2 Atan2(V2 y, V2 x) {
+  enum { kOne, kA3, kA5, kA7, kA9, kA11, kTiny, kHalfPi, kPiBits, kCount };
+  static constexpr double kValue[kCount] = {1.0,      -1.0 / 3, 1.0 / 5, -1.0 / 7, 1.0 / 9, -1.0 / 11,
+                                            std::numeric_limits<double>::min(), 0.5 * kPi, kPi};
+  static constexpr struct alignas(16) Table {
+    V2 v[kCount];
+  } kTable = [] {
+    Table t{};
+    for (int i = 0; i < kCount; ++i) t.v[i] = V2{kValue[i], kValue[i]};
+    return t;
+  }();
+  const V2* k = Opaque(kTable.v);
+  const V2 ax = Abs(x), ay = Abs(y);
+  const V2 hi = Max(ax, ay), lo = Min(ax, ay);
+  V2 ck, atan_k;
+  NearestEighth<kLanes>(lo, hi, &ck, &atan_k);
+  const V2 den = hi + ck * lo;
+  const V2 u = (lo - ck * hi) / Max(den, k[kTiny]);  // 0 at the origin
+  const V2 z = u * u, z2 = z * z;
+  const V2 p = (k[kOne] + z * k[kA3]) + z2 * ((k[kA5] + z * k[kA7]) + z2 * (k[kA9] + z * k[kA11]));
+  V2 a = atan_k + u * p;
   // |y| > |x|: pi/2 - a; x < 0: pi - a; y < 0: -a.
-  const auto swap = Less(ax, ay);
-  a = Real(Bits(a) ^ (swap & kSignBit)) + Real(Bits(0.5 * kPi) & swap);
-  const auto left = SignMask(Bits(x));
-  a = Real(Bits(a) ^ (left & kSignBit)) + Real(Bits(kPi) & left);
+  const U2 swap = Less(ax, ay);
+  a = Real(Bits(a) ^ (swap & kSignBit)) + Real(Bits(k[kHalfPi]) & swap);
+  const U2 left = SignMask(Bits(x));
+  a = Real(Bits(a) ^ (left & kSignBit)) + Real(Bits(k[kPiBits]) & left);
   return Real(Bits(a) ^ (Bits(y) & kSignBit));
 }
 
 // h + 2 pi while h < 0, twice at most, without branches.
-template <class T>
-T AddTurnsBelowZero(T h) {
-  for (int i = 0; i < 2; ++i) h += Real(Bits(kTwoPi) & SignMask(Bits(h)));
+inline V2 AddTurnsBelowZero(V2 h) {
+  for (int i = 0; i < 2; ++i) h += Real(Bits(V2{} + kTwoPi) & SignMask(Bits(h)));
   return h;
 }
 
-// beacons 1 and 3 relative to beacon 2, the reference of the construction.
+// the heading from v = (vx, vy) and a1: atan2(vy, vx) - a1 in [0, 2 pi) (but for a wrong
+// or huge a1). One pose: v in one V2, the work in its lane 0.
+inline double Heading(V2 v, double a1) { return AddTurnsBelowZero(Atan2<1>(Swap(v), v) - a1)[0]; }
+inline V2 Heading(Two<V2> v, V2 a1) { return AddTurnsBelowZero(Atan2<2>(v.b, v.a) - a1); }
+
+// beacons 1 and 3 relative to beacon 2, the reference of the construction, in the pairs
+// the construction takes.
+template <class T>
 struct Frame {
-  double x1, y1, x3, y3;
-  double scale;  // the beacons' spread
+  Pair<T> p1, p3;          // {x1, y1}, {x3, y3}
+  Pair<T> x13, y13;        // {x1, x3}, {y1, y3}
+  Pair<T> y1m3, mx13;      // {y1, -y3}, {-x1, x3}
+  T dot13, cross13;        // x1 x3 + y1 y3, x1 y3 - x3 y1
+  T circle;                // (tolerance spread)^2, the spread the largest |coordinate|
 };
+
+inline Frame<double> MakeFrame(V2 p1, V2 p3) {
+  Frame<double> f;
+  f.p1 = p1;
+  f.p3 = p3;
+  f.x13 = Lo(p1, p3);
+  f.y13 = Hi(p1, p3);
+  f.y1m3 = Pack(Lane0(f.y13), -Lane1(f.y13));
+  f.mx13 = Pack(-Lane0(f.x13), Lane1(f.x13));
+  const V2 dot = p1 * p3, cross = p1 * Swap(p3);
+  f.dot13 = Lane0(dot) + Lane1(dot);
+  f.cross13 = Lane0(cross) - Lane1(cross);
+  const V2 spread = Max(Abs(p1), Abs(p3));
+  const double scale = Max(Lane0(spread), Lane1(spread));
+  f.circle = kTotalCircleTolerance * kTotalCircleTolerance * scale * scale;
+  return f;
+}
+// the same frame in both lanes.
+inline Two<V2> Widen(V2 p) { return {Splat(p[0]), Splat(p[1])}; }
+inline Frame<V2> Widen(const Frame<double>& f) {
+  return {Widen(f.p1),   Widen(f.p3),          Widen(f.x13),           Widen(f.y13),         Widen(f.y1m3),
+          Widen(f.mx13), Splat(f.dot13), Splat(f.cross13), Splat(f.circle)};
+}
 
 // the fix from the sines and cosines of a12 and a23 (one pose, or two in lanes): position
-// relative to beacon 2, reliability, heading, and what the checks need.
+// relative to beacon 2, reliability, the heading's direction, and what the checks need.
 template <class T>
 struct Core {
-  T d2, s1223;            // the on-circle test: d2 against s1223
-  T px, py, reliability;  // robot - beacon 2
-  T heading;              // after AddTurnsBelowZero
-  T vx, vy, w1x, w1y, w2x, w2y, w3x, w3y;  // the reprojection test
+  T d2, s1223;       // the on-circle test: d2 against s1223
+  Pair<T> p;         // robot - beacon 2
+  T reliability;
+  Pair<T> v, w1, w2, w3;  // v along heading + a1 (Heading); w1..w3 the reprojection test
 };
 
+// sn = {s12, s23}, cs = {c12, c23}.
 template <class T>
-[[gnu::always_inline]] inline Core<T> Solve(const Frame& f, T a1, T s12, T c12, T s23, T c23) {
-  const double x1 = f.x1, y1 = f.y1, x3 = f.x3, y3 = f.y3;
+[[gnu::always_inline]] inline Core<T> Solve(const Frame<T>& f, Pair<T> sn, Pair<T> cs) {
+  using P = Pair<T>;
   Core<T> o;
   // the doubled centres of circles 12 and 23 (relative to beacon 2) times their sine: the
-  // paper's x'_ij = x + T_ij y with T_ij = c_ij / s_ij, never divided out.
-  const T X12 = s12 * x1 + c12 * y1, Y12 = s12 * y1 - c12 * x1;
-  const T X23 = s23 * x3 - c23 * y3, Y23 = s23 * y3 + c23 * x3;
+  // paper's x'_ij = x + T_ij y with T_ij = c_ij / s_ij, never divided out:
+  // X12 = s12 x1 + c12 y1, Y12 = s12 y1 - c12 x1, X23 = s23 x3 - c23 y3, Y23 = s23 y3 + c23 x3.
+  const P x = sn * f.x13 + cs * f.y1m3;  // {X12, X23}
+  const P y = sn * f.y13 + cs * f.mx13;  // {Y12, Y23}
   // their difference d times s12 s23, formed before any product: near the beacons' circle
-  // the centres nearly meet and d is what is left.
-  const T dx = X23 * s12 - X12 * s23, dy = Y23 * s12 - Y12 * s23;
-  o.d2 = dx * dx + dy * dy;
-  o.s1223 = s12 * s23;
+  // the centres nearly meet and d is what is left. dx = X23 s12 - X12 s23, dy likewise.
+  const P sw = Swap(sn);
+  const P xs = x * sw, ys = y * sw;
+  const P d = Hi(xs, ys) - Lo(xs, ys);  // {dx, dy}
+  const P dd = d * d;
+  o.d2 = Lane0(dd) + Lane1(dd);
+  const P c23s23 = Hi(cs, sn);
+  const P products = Lo(cs, sn) * c23s23;  // {c12 c23, s12 s23}
+  o.s1223 = Lane1(products);
   // the robot is beacon 2 mirrored across the line of the centres: with n = (-dy, dx) its
   // normal, robot = n (n . c) / |n|^2 for either centre c. s12 times the form of centre 12
   // plus s23 times that of centre 23 stays finite when either sine vanishes:
-  // robot = n m / den with m and den > 0 below.
-  const T m = dx * (s12 * Y12 + s23 * Y23) - dy * (s12 * X12 + s23 * X23);
-  const T den = (s12 * s12 + s23 * s23) * o.d2;
+  // robot = n m / den with m = dx (s12 Y12 + s23 Y23) - dy (s12 X12 + s23 X23) and den > 0.
+  const P sy = sn * y, sx = sn * x;
+  const P dm = d * (Lo(sy, sx) + Hi(sy, sx));
+  const T m = Lane0(dm) - Lane1(dm);
+  const P ss = sn * sn;
+  const T den = (Lane0(ss) + Lane1(ss)) * o.d2;
   const T inv = 1.0 / den;
-  o.px = -dy * m * inv;
-  o.py = dx * m * inv;
+  const P q = Perp(d) * Splat(m);  // robot - beacon 2, times den
+  o.p = q * Splat(inv);
   // a31 = a1 - a3 = -(a12 + a23); the paper's k'31 = K31 / s31 and D = k'31 |d|^2 / (n . c).
-  const T s31 = -(s12 * c23 + c12 * s23);
-  const T c31 = c12 * c23 - s12 * s23;
-  const T K31 = s31 * (x1 * x3 + y1 * y3) + c31 * (x1 * y3 - x3 * y1);
+  const P cross = Lo(sn, cs) * c23s23;  // {s12 c23, c12 s23}
+  const T s31 = -(Lane0(cross) + Lane1(cross));
+  const T c31 = Lane0(products) - o.s1223;
+  const T K31 = s31 * f.dot13 + c31 * f.cross13;
   o.reliability = Abs(m * o.s1223 * s31 / (den * K31));
   // heading: the directions to the beacons rotated back by their bearing (relative to
   // beacon 1) all point along heading + a1; their sum, weighted by distance (the position
   // error turns a far beacon's direction least), averages the three. All of it times den,
   // which changes no direction and keeps the division off the heading's path.
-  const T qx = -dy * m, qy = dx * m;  // robot - beacon 2, times den
-  o.w1x = x1 * den - qx;
-  o.w1y = y1 * den - qy;
-  o.w2x = -(qx * c12 + qy * s12);  // (beacon 2 - robot) exp(-i a12)
-  o.w2y = qx * s12 - qy * c12;
-  const T u3x = x3 * den - qx, u3y = y3 * den - qy;
-  o.w3x = u3x * c31 - u3y * s31;  // (beacon 3 - robot) exp(i a31)
-  o.w3y = u3y * c31 + u3x * s31;
-  o.vx = o.w1x + o.w2x + o.w3x;
-  o.vy = o.w1y + o.w2y + o.w3y;
-  o.heading = AddTurnsBelowZero(Atan2(o.vy, o.vx) - a1);
+  const P dn = Splat(den);
+  o.w1 = f.p1 * dn - q;
+  // (beacon 2 - robot) exp(-i a12) = {-(qx c12 + qy s12), qx s12 - qy c12}.
+  const T c12 = Lane0(cs), s12 = Lane0(sn);
+  const P w2 = q * Pack(c12, -c12) + Swap(q) * Splat(s12);
+  o.w2 = Pack(-Lane0(w2), Lane1(w2));
+  // (beacon 3 - robot) exp(i a31) = {u3x c31 - u3y s31, u3y c31 + u3x s31}.
+  const P u3 = f.p3 * dn - q;
+  o.w3 = u3 * Splat(c31) + Swap(u3) * Pack(-s31, s31);
+  o.v = o.w1 + o.w2 + o.w3;
   return o;
 }
 
 // reprojection: bearing i is off by at most t when its rotated direction w_i makes an
-// angle of at most t with v. Sufficient (tan t >= t): v . w > 0 and |v x w| <= t v . w.
+// angle of at most t with v. Sufficient (tan t >= t): |v x w| < t v . w (so v . w > 0).
+// w1 and w2 in the two lanes of a pair, w3 alone.
 template <class T>
-auto Surely(const Core<T>& o, double t) {
-  auto one = [&](T wx, T wy) {
-    const T dot = o.vx * wx + o.vy * wy, cross = o.vx * wy - o.vy * wx;
-    return Less(T{}, dot) & LessEq(cross * cross, t * t * dot * dot);
-  };
-  return one(o.w1x, o.w1y) & one(o.w2x, o.w2y) & one(o.w3x, o.w3y);
+auto Surely(const Core<T>& o, T t) {
+  using P = Pair<T>;
+  const P wx = Lo(o.w1, o.w2), wy = Hi(o.w1, o.w2);
+  const P vx = Splat(Lane0(o.v)), vy = Splat(Lane1(o.v));
+  const P dot = vx * wx + vy * wy, cross = vx * wy - vy * wx;
+  const auto within = Less(Abs(cross), Splat(t) * dot);
+  const P dot3 = o.v * o.w3, cross3 = o.v * Swap(o.w3);
+  return Lane0(within) & Lane1(within) &
+         Less(Abs(Lane0(cross3) - Lane1(cross3)), t * (Lane0(dot3) + Lane1(dot3)));
 }
 
-// the on-circle test passed: d2 > (tolerance scale s12 s23)^2.
+// the on-circle test passed: d2 > (tolerance spread s12 s23)^2.
 template <class T>
-auto OffCircle(const Core<T>& o, double scale) {
-  return Less(kTotalCircleTolerance * kTotalCircleTolerance * scale * scale * o.s1223 * o.s1223, o.d2);
+auto OffCircle(const Core<T>& o, const Frame<T>& f) {
+  return Less(f.circle * o.s1223 * o.s1223, o.d2);
+}
+
+// (x1 + y1) + (x3 + y3): a NaN or an infinity in the beacons makes it NaN or infinite.
+inline double Spread(V2 p1, V2 p3) {
+  const V2 s = Lo(p1, p3) + Hi(p1, p3);
+  return s[0] + s[1];
+}
+// beacon 1 or 3 at beacon 2 (x and y both 0), or beacons 1 and 3 at one spot.
+inline bool Coincident(V2 p1, V2 p3) {
+  const U2 at2 = std::bit_cast<U2>(Lo(p1, p3) == 0.0) & std::bit_cast<U2>(Hi(p1, p3) == 0.0);
+  const U2 same = std::bit_cast<U2>(p1 == p3);
+  return (at2[0] | at2[1] | (same[0] & same[1])) != 0;
+}
+inline V2 Load(const Eigen::Vector2d& v) {
+  V2 p;
+  std::memcpy(&p, v.data(), sizeof p);
+  return p;
 }
 
 }  // namespace
@@ -233,55 +419,56 @@ bool TotalOptions::Validate(std::string* why) const {
 TotalResult Total(const std::array<Eigen::Vector2d, 3>& beacons_m, const std::array<double, 3>& bearings_rad,
                   const TotalOptions& options) {
   TotalResult r;
-  const Eigen::Vector2d& b1 = beacons_m[0];
-  const Eigen::Vector2d& b2 = beacons_m[1];
-  const Eigen::Vector2d& b3 = beacons_m[2];
+  const V2 b2 = Load(beacons_m[1]);
   const double a1 = bearings_rad[0], a2 = bearings_rad[1], a3 = bearings_rad[2];
   // beacon coordinates relative to beacon 2; a NaN or an infinity anywhere makes their sum
   // with the bearing differences (and with a1, for the heading) NaN or infinite.
-  const double x1 = b1.x() - b2.x(), y1 = b1.y() - b2.y();
-  const double x3 = b3.x() - b2.x(), y3 = b3.y() - b2.y();
+  const V2 p1 = Load(beacons_m[0]) - b2, p3 = Load(beacons_m[2]) - b2;
   const double a12 = a2 - a1, a23 = a3 - a2;
-  if (!std::isfinite(((x1 + y1) + (x3 + y3)) + ((a12 + a23) + a1))) {
+  if (!std::isfinite(Spread(p1, p3) + ((a12 + a23) + a1))) {
     r.status = TotalStatus::kInvalidInput;
     r.message = "a beacon coordinate or a bearing is not a finite number";
     return r;
   }
-  if ((x1 == 0.0 && y1 == 0.0) || (x3 == 0.0 && y3 == 0.0) || (x1 == x3 && y1 == y3)) {
+  if (Coincident(p1, p3)) {
     r.status = TotalStatus::kCoincidentBeacons;
     r.message = "two beacons are at the same spot";
     return r;
   }
+  const Frame<double> f = MakeFrame(p1, p3);
   // sines and cosines of the bearing differences a12 = a2 - a1 and a23 = a3 - a2.
   V2 sn, cs;
-  SinCos2(V2{a12, a23}, &sn, &cs);
-  const Frame f{x1, y1, x3, y3, std::max({std::abs(x1), std::abs(y1), std::abs(x3), std::abs(y3)})};
-  const Core<double> o = Solve(f, a1, sn[0], cs[0], sn[1], cs[1]);
-  if (!OffCircle(o, f.scale)) {
+  SinCos(V2{a12, a23}, &sn, &cs);
+  const Core<double> o = Solve(f, sn, cs);
+  if (!OffCircle(o, f)) {
     r.status = TotalStatus::kOnCircle;
     r.message = "the robot is on the circle (or line) through the three beacons: no unique position";
     r.reliability = INFINITY;
     return r;
   }
-  r.pos_m = Eigen::Vector2d(b2.x() + o.px, b2.y() + o.py);
-  r.reliability = o.reliability;
-  double h = o.heading;
+  double h = Heading(o.v, a1);
   if (!(h >= 0.0 && h < kTwoPi)) h = WrapTwoPi(h);
-  r.heading_rad = h;
   // exact reprojection test, (v . w) |v . w| >= cos t |cos t| |v|^2 |w|^2, tried only when
   // the sufficient one fails.
   const double t = options.max_residual_rad;
+  bool consistent = true;
   if (!Surely(o, t)) {
     const double ct = std::cos(t), cc = ct * std::abs(ct);
-    auto within = [&](double wx, double wy) {
-      const double dot = o.vx * wx + o.vy * wy, cross = o.vx * wy - o.vy * wx;
+    auto within = [&](V2 w) {
+      const double vx = Lane0(o.v), vy = Lane1(o.v), wx = Lane0(w), wy = Lane1(w);
+      const double dot = vx * wx + vy * wy, cross = vx * wy - vy * wx;
       return dot * std::abs(dot) >= cc * (dot * dot + cross * cross);
     };
-    if (!(within(o.w1x, o.w1y) && within(o.w2x, o.w2y) && within(o.w3x, o.w3y))) {
-      r.status = TotalStatus::kInconsistent;
-      r.message = "a bearing reprojected from the fix is off by more than the tolerance: the bearings are not of one pose";
-      return r;
-    }
+    consistent = within(o.w1) && within(o.w2) && within(o.w3);
+  }
+  const V2 pos = b2 + o.p;
+  std::memcpy(r.pos_m.data(), &pos, sizeof pos);
+  r.heading_rad = h;
+  r.reliability = o.reliability;
+  if (!consistent) {
+    r.status = TotalStatus::kInconsistent;
+    r.message = "a bearing reprojected from the fix is off by more than the tolerance: the bearings are not of one pose";
+    return r;
   }
   r.message = "ok";
   return r;
@@ -289,17 +476,13 @@ TotalResult Total(const std::array<Eigen::Vector2d, 3>& beacons_m, const std::ar
 
 void TotalBatch(const std::array<Eigen::Vector2d, 3>& beacons_m, const std::array<double, 3>* bearings_rad, size_t n,
                 TotalResult* out, const TotalOptions& options) {
-  const Eigen::Vector2d& b1 = beacons_m[0];
-  const Eigen::Vector2d& b2 = beacons_m[1];
-  const Eigen::Vector2d& b3 = beacons_m[2];
-  const double x1 = b1.x() - b2.x(), y1 = b1.y() - b2.y();
-  const double x3 = b3.x() - b2.x(), y3 = b3.y() - b2.y();
-  const double spread = (x1 + y1) + (x3 + y3);
-  const bool coincident = (x1 == 0.0 && y1 == 0.0) || (x3 == 0.0 && y3 == 0.0) || (x1 == x3 && y1 == y3);
+  const V2 b2 = Load(beacons_m[1]);
+  const V2 p1 = Load(beacons_m[0]) - b2, p3 = Load(beacons_m[2]) - b2;
+  const double spread = Spread(p1, p3);
   size_t i = 0;
-  if (std::isfinite(spread) && !coincident) {
-    const Frame f{x1, y1, x3, y3, std::max({std::abs(x1), std::abs(y1), std::abs(x3), std::abs(y3)})};
-    const double t = options.max_residual_rad;
+  if (std::isfinite(spread) && !Coincident(p1, p3)) {
+    const Frame<V2> f = Widen(MakeFrame(p1, p3));
+    const V2 t = V2{} + options.max_residual_rad;
     // two sets at a time; a set that fails a check the common case passes (a NaN, the
     // circle, a heading to wrap, the sufficient reprojection test) is done alone by Total.
     for (; i + 2 <= n; i += 2) {
@@ -308,12 +491,12 @@ void TotalBatch(const std::array<Eigen::Vector2d, 3>& beacons_m, const std::arra
       const V2 a1{p[0], q[0]}, a2{p[1], q[1]}, a3{p[2], q[2]};
       const V2 a12 = a2 - a1, a23 = a3 - a2;
       const V2 sum = spread + ((a12 + a23) + a1);
-      V2 s12, c12, s23, c23;
-      SinCos2(a12, &s12, &c12);
-      SinCos2(a23, &s23, &c23);
-      const Core<V2> o = Solve(f, a1, s12, c12, s23, c23);
-      const U2 good = std::bit_cast<U2>(sum - sum == 0.0) & OffCircle(o, f.scale) & LessEq(V2{}, o.heading) &
-                      Less(o.heading, V2{} + kTwoPi) & Surely(o, t);
+      Two<V2> sn, cs;
+      SinCos(Two<V2>{a12, a23}, &sn, &cs);
+      const Core<V2> o = Solve(f, sn, cs);
+      const V2 heading = Heading(o.v, a1);
+      const U2 good = std::bit_cast<U2>(sum - sum == 0.0) & OffCircle(o, f) & LessEq(V2{}, heading) &
+                      Less(heading, V2{} + kTwoPi) & Surely(o, t);
       for (int k = 0; k < 2; ++k) {
         TotalResult& r = out[i + static_cast<size_t>(k)];
         if (!good[k]) {
@@ -322,8 +505,8 @@ void TotalBatch(const std::array<Eigen::Vector2d, 3>& beacons_m, const std::arra
         }
         r.status = TotalStatus::kOk;
         r.message = "ok";
-        r.pos_m = Eigen::Vector2d(b2.x() + o.px[k], b2.y() + o.py[k]);
-        r.heading_rad = o.heading[k];
+        r.pos_m = Eigen::Vector2d(b2[0] + o.p.a[k], b2[1] + o.p.b[k]);
+        r.heading_rad = heading[k];
         r.reliability = o.reliability[k];
       }
     }
