@@ -195,12 +195,13 @@ inline void NearestEighth(double lo, double hi, double* ck, double* atan_k) {
   const float hf = static_cast<float>(hi);
   const float eighths = 8.0f * static_cast<float>(lo) / std::max(hf, std::numeric_limits<float>::min()) + 0.5f;
   // in [0.5, 8.5] but for an infinity or a NaN (8 lo beyond the float range, a NaN or an
-  // infinite lo or hi): the bits of a float >= 0 grow with it, and a NaN's are above an
-  // infinity's, so their minimum with those of 9 leaves [0.5, 8.5] and takes the rest to 9.
-  const uint32_t bits = std::min(std::bit_cast<uint32_t>(eighths), std::bit_cast<uint32_t>(9.0f));
-  const int k = static_cast<int>(std::bit_cast<float>(bits));
-  *ck = kEighths[k];
-  *atan_k = kAtanK8[k];
+  // infinite lo or hi), which the minimum with 9 ((b < a) ? b : a) takes to 9. The 9 is
+  // hidden from the compiler, which would otherwise branch on the known result.
+  float nine = 9.0f;
+  asm("" : "+x"(nine));
+  const int k = static_cast<int>(std::min(nine, eighths));
+  *ck = Opaque(kEighths)[k];
+  *atan_k = Opaque(kAtanK8)[k];
 }
 // the first `lanes` lanes of two (the rest 0).
 template <int kLanes>
@@ -396,6 +397,17 @@ inline V2 Load(const Eigen::Vector2d& v) {
   std::memcpy(&p, v.data(), sizeof p);
   return p;
 }
+// every field written at once (no store of the defaults first).
+inline TotalResult Result(TotalStatus status, const char* message, V2 pos_m = V2{}, double heading_rad = 0.0,
+                          double reliability = 0.0) {
+  TotalResult r;
+  r.status = status;
+  r.message = message;
+  std::memcpy(r.pos_m.data(), &pos_m, sizeof pos_m);
+  r.heading_rad = heading_rad;
+  r.reliability = reliability;
+  return r;
+}
 
 }  // namespace
 
@@ -418,40 +430,32 @@ bool TotalOptions::Validate(std::string* why) const {
 
 TotalResult Total(const std::array<Eigen::Vector2d, 3>& beacons_m, const std::array<double, 3>& bearings_rad,
                   const TotalOptions& options) {
-  TotalResult r;
   const V2 b2 = Load(beacons_m[1]);
   const double a1 = bearings_rad[0], a2 = bearings_rad[1], a3 = bearings_rad[2];
   // beacon coordinates relative to beacon 2; a NaN or an infinity anywhere makes their sum
   // with the bearing differences (and with a1, for the heading) NaN or infinite.
   const V2 p1 = Load(beacons_m[0]) - b2, p3 = Load(beacons_m[2]) - b2;
   const double a12 = a2 - a1, a23 = a3 - a2;
-  if (!std::isfinite(Spread(p1, p3) + ((a12 + a23) + a1))) {
-    r.status = TotalStatus::kInvalidInput;
-    r.message = "a beacon coordinate or a bearing is not a finite number";
-    return r;
-  }
-  if (Coincident(p1, p3)) {
-    r.status = TotalStatus::kCoincidentBeacons;
-    r.message = "two beacons are at the same spot";
-    return r;
-  }
+  if (!std::isfinite(Spread(p1, p3) + ((a12 + a23) + a1)))
+    return Result(TotalStatus::kInvalidInput, "a beacon coordinate or a bearing is not a finite number");
   const Frame<double> f = MakeFrame(p1, p3);
+  // coincident beacons make x1 y3 - x3 y1 zero (so do beacons on a line: tried then).
+  if (f.cross13 == 0.0 && Coincident(p1, p3))
+    return Result(TotalStatus::kCoincidentBeacons, "two beacons are at the same spot");
   // sines and cosines of the bearing differences a12 = a2 - a1 and a23 = a3 - a2.
   V2 sn, cs;
   SinCos(V2{a12, a23}, &sn, &cs);
   const Core<double> o = Solve(f, sn, cs);
-  if (!OffCircle(o, f)) {
-    r.status = TotalStatus::kOnCircle;
-    r.message = "the robot is on the circle (or line) through the three beacons: no unique position";
-    r.reliability = INFINITY;
-    return r;
-  }
+  if (!OffCircle(o, f))
+    return Result(TotalStatus::kOnCircle,
+                  "the robot is on the circle (or line) through the three beacons: no unique position", V2{}, 0.0,
+                  INFINITY);
   double h = Heading(o.v, a1);
   if (!(h >= 0.0 && h < kTwoPi)) h = WrapTwoPi(h);
+  const V2 pos = b2 + o.p;
   // exact reprojection test, (v . w) |v . w| >= cos t |cos t| |v|^2 |w|^2, tried only when
   // the sufficient one fails.
   const double t = options.max_residual_rad;
-  bool consistent = true;
   if (!Surely(o, t)) {
     const double ct = std::cos(t), cc = ct * std::abs(ct);
     auto within = [&](V2 w) {
@@ -459,19 +463,13 @@ TotalResult Total(const std::array<Eigen::Vector2d, 3>& beacons_m, const std::ar
       const double dot = vx * wx + vy * wy, cross = vx * wy - vy * wx;
       return dot * std::abs(dot) >= cc * (dot * dot + cross * cross);
     };
-    consistent = within(o.w1) && within(o.w2) && within(o.w3);
+    if (!(within(o.w1) && within(o.w2) && within(o.w3)))
+      return Result(TotalStatus::kInconsistent,
+                    "a bearing reprojected from the fix is off by more than the tolerance: the bearings are not of "
+                    "one pose",
+                    pos, h, o.reliability);
   }
-  const V2 pos = b2 + o.p;
-  std::memcpy(r.pos_m.data(), &pos, sizeof pos);
-  r.heading_rad = h;
-  r.reliability = o.reliability;
-  if (!consistent) {
-    r.status = TotalStatus::kInconsistent;
-    r.message = "a bearing reprojected from the fix is off by more than the tolerance: the bearings are not of one pose";
-    return r;
-  }
-  r.message = "ok";
-  return r;
+  return Result(TotalStatus::kOk, "ok", pos, h, o.reliability);
 }
 
 void TotalBatch(const std::array<Eigen::Vector2d, 3>& beacons_m, const std::array<double, 3>* bearings_rad, size_t n,
