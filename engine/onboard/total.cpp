@@ -173,10 +173,10 @@ const E* Opaque(const E* table) {
   const V2 sr = r * ps;
   // odd quadrants swap sine and cosine, quadrants 2-3 negate the sine, 1-2 the cosine.
   const U2 q = Bits(shifted);
-  const U2 swap = -(q & 1);
   const U2 bs = Bits(sr), bc = Bits(pc);
-  *s = Real(((bs & ~swap) | (bc & swap)) ^ ((q & 2) << 62));
-  *c = Real(((bc & ~swap) | (bs & swap)) ^ (((q + 1) & 2) << 62));
+  const U2 swapped = (bs ^ bc) & -(q & 1);
+  *s = Real(bs ^ swapped ^ ((q & 2) << 62));
+  *c = Real(bc ^ swapped ^ (((q + 1) & 2) << 62));
 }
 inline void SinCos(V2 x, V2* s, V2* c) { SinCos2(x, s, c); }
 inline void SinCos(Two<V2> x, Two<V2>* s, Two<V2>* c) {
@@ -242,8 +242,8 @@ template <int kLanes>
   const V2 z = u * u, z2 = z * z;
   const V2 p = (k[kOne] + z * k[kA3]) + z2 * ((k[kA5] + z * k[kA7]) + z2 * (k[kA9] + z * k[kA11]));
   V2 a = atan_k + u * p;
-  // |y| > |x|: pi/2 - a; x < 0: pi - a; y < 0: -a.
-  const U2 swap = Less(ax, ay);
+  // |y| > |x| (lo < |y|): pi/2 - a; x < 0: pi - a; y < 0: -a.
+  const U2 swap = Less(lo, ay);
   a = Real(Bits(a) ^ (swap & kSignBit)) + Real(Bits(k[kHalfPi]) & swap);
   const U2 left = SignMask(Bits(x));
   a = Real(Bits(a) ^ (left & kSignBit)) + Real(Bits(k[kPiBits]) & left);
@@ -362,17 +362,17 @@ template <class T>
 
 // reprojection: bearing i is off by at most t when its rotated direction w_i makes an
 // angle of at most t with v. Sufficient (tan t >= t): |v x w| < t v . w (so v . w > 0).
-// w1 and w2 in the two lanes of a pair, w3 alone.
+// w1 and w2 in the two lanes of a pair, w3 in both lanes of another.
 template <class T>
 auto Surely(const Core<T>& o, T t) {
   using P = Pair<T>;
-  const P wx = Lo(o.w1, o.w2), wy = Hi(o.w1, o.w2);
-  const P vx = Splat(Lane0(o.v)), vy = Splat(Lane1(o.v));
-  const P dot = vx * wx + vy * wy, cross = vx * wy - vy * wx;
-  const auto within = Less(Abs(cross), Splat(t) * dot);
-  const P dot3 = o.v * o.w3, cross3 = o.v * Swap(o.w3);
-  return Lane0(within) & Lane1(within) &
-         Less(Abs(Lane0(cross3) - Lane1(cross3)), t * (Lane0(dot3) + Lane1(dot3)));
+  const P vx = Splat(Lane0(o.v)), vy = Splat(Lane1(o.v)), tt = Splat(t);
+  auto within = [&](P wx, P wy) {
+    const P dot = vx * wx + vy * wy, cross = vx * wy - vy * wx;
+    return Less(Abs(cross), tt * dot);
+  };
+  const auto m = within(Lo(o.w1, o.w2), Hi(o.w1, o.w2)) & within(Splat(Lane0(o.w3)), Splat(Lane1(o.w3)));
+  return Lane0(m) & Lane1(m);
 }
 
 // the on-circle test passed: d2 > (tolerance spread s12 s23)^2.
