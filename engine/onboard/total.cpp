@@ -76,8 +76,6 @@ template <class L>
 L Lane1(Two<L> p) {
   return p.b;
 }
-inline V2 Pack(double a, double b) { return V2{a, b}; }
-inline Two<V2> Pack(V2 a, V2 b) { return {a, b}; }
 inline V2 Splat(double x) { return V2{x, x}; }
 inline Two<V2> Splat(V2 x) { return {x, x}; }
 // {p0, q0}, {p1, q1} and {p1, p0}.
@@ -96,11 +94,15 @@ template <class L>
 Two<L> Swap(Two<L> p) {
   return {p.b, p.a};
 }
+// {-p0, p1} and {p0, -p1} (a sign flip, one xor for a V2).
+inline V2 NegLane0(V2 p) { return std::bit_cast<V2>(std::bit_cast<U2>(p) ^ U2{uint64_t{1} << 63, 0}); }
+inline V2 NegLane1(V2 p) { return std::bit_cast<V2>(std::bit_cast<U2>(p) ^ U2{0, uint64_t{1} << 63}); }
+inline Two<V2> NegLane0(Two<V2> p) { return {-p.a, p.b}; }
+inline Two<V2> NegLane1(Two<V2> p) { return {p.a, -p.b}; }
 // {-p1, p0}: the vector turned by a quarter turn.
 template <class P>
 P Perp(P p) {
-  const P s = Swap(p);
-  return Pack(-Lane0(s), Lane1(s));
+  return NegLane0(Swap(p));
 }
 
 inline uint64_t Bits(double x) { return std::bit_cast<uint64_t>(x); }
@@ -278,8 +280,8 @@ inline Frame<double> MakeFrame(V2 p1, V2 p3) {
   f.p3 = p3;
   f.x13 = Lo(p1, p3);
   f.y13 = Hi(p1, p3);
-  f.y1m3 = Pack(Lane0(f.y13), -Lane1(f.y13));
-  f.mx13 = Pack(-Lane0(f.x13), Lane1(f.x13));
+  f.y1m3 = NegLane1(f.y13);
+  f.mx13 = NegLane0(f.x13);
   const V2 dot = p1 * p3, cross = p1 * Swap(p3);
   f.dot13 = Lane0(dot) + Lane1(dot);
   f.cross13 = Lane0(cross) - Lane1(cross);
@@ -351,11 +353,10 @@ template <class T>
   o.w1 = f.p1 * dn - q;
   // (beacon 2 - robot) exp(-i a12) = {-(qx c12 + qy s12), qx s12 - qy c12}.
   const T c12 = Lane0(cs), s12 = Lane0(sn);
-  const P w2 = q * Pack(c12, -c12) + Swap(q) * Splat(s12);
-  o.w2 = Pack(-Lane0(w2), Lane1(w2));
+  o.w2 = NegLane0(q * NegLane1(Splat(c12)) + Swap(q) * Splat(s12));
   // (beacon 3 - robot) exp(i a31) = {u3x c31 - u3y s31, u3y c31 + u3x s31}.
   const P u3 = f.p3 * dn - q;
-  o.w3 = u3 * Splat(c31) + Swap(u3) * Pack(-s31, s31);
+  o.w3 = u3 * Splat(c31) + Swap(u3) * NegLane0(Splat(s31));
   o.v = o.w1 + o.w2 + o.w3;
   return o;
 }
@@ -450,8 +451,10 @@ TotalResult Total(const std::array<Eigen::Vector2d, 3>& beacons_m, const std::ar
     return Result(TotalStatus::kOnCircle,
                   "the robot is on the circle (or line) through the three beacons: no unique position", V2{}, 0.0,
                   INFINITY);
+  // outside [0, 2 pi) (-0 included, which WrapTwoPi keeps): the bits of a double with its
+  // sign clear grow with it.
   double h = Heading(o.v, a1);
-  if (!(h >= 0.0 && h < kTwoPi)) h = WrapTwoPi(h);
+  if (std::bit_cast<uint64_t>(h) >= std::bit_cast<uint64_t>(kTwoPi)) h = WrapTwoPi(h);
   const V2 pos = b2 + o.p;
   // exact reprojection test, (v . w) |v . w| >= cos t |cos t| |v|^2 |w|^2, tried only when
   // the sufficient one fails.
