@@ -105,8 +105,6 @@ P Perp(P p) {
   return NegLane0(Swap(p));
 }
 
-inline uint64_t Bits(double x) { return std::bit_cast<uint64_t>(x); }
-inline double Real(uint64_t b) { return std::bit_cast<double>(b); }
 inline U2 Bits(V2 x) { return std::bit_cast<U2>(x); }
 inline V2 Real(U2 b) { return std::bit_cast<V2>(b); }
 constexpr uint64_t kSignBit = uint64_t{1} << 63;
@@ -120,11 +118,9 @@ U SignMask(U bits) {
 inline uint64_t Less(double a, double b) { return uint64_t{0} - static_cast<uint64_t>(a < b); }
 inline U2 Less(V2 a, V2 b) { return std::bit_cast<U2>(a < b); }
 inline Two<U2> Less(Two<V2> a, Two<V2> b) { return {Less(a.a, b.a), Less(a.b, b.b)}; }
-inline uint64_t LessEq(double a, double b) { return uint64_t{0} - static_cast<uint64_t>(a <= b); }
 inline U2 LessEq(V2 a, V2 b) { return std::bit_cast<U2>(a <= b); }
 // std::max, std::min and std::abs: (a < b) ? b : a, (b < a) ? b : a, the sign bit cleared.
 inline double Max(double a, double b) { return std::max(a, b); }
-inline double Min(double a, double b) { return std::min(a, b); }
 inline double Abs(double x) { return std::abs(x); }
 inline V2 Max(V2 a, V2 b) { return a < b ? b : a; }
 inline V2 Min(V2 a, V2 b) { return b < a ? b : a; }
@@ -189,21 +185,23 @@ inline void SinCos(Two<V2> x, Two<V2>* s, Two<V2>* c) {
 // the k/8 nearest lo / hi (from a single-precision ratio: an error there only makes the
 // reduced argument a little larger; 0 at the origin) and atan(k/8).
 inline void NearestEighth(double lo, double hi, double* ck, double* atan_k) {
-  // k = 0..8, and 9 for k = 0 again.
-  static constexpr double kEighths[10] = {0.0, 0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875, 1.0, 0.0};
-  static constexpr double kAtanK8[10] = {0.0, 0.12435499454676144, 0.24497866312686414, 0.35877067027057225,
-                                         0.46364760900080609, 0.55859931534356244, 0.64350110879328437,
-                                         0.71882999962162453, 0.78539816339744828, 0.0};
+  // k/8 and atan(k/8) for k = 0..8, and 9 for k = 0 again.
+  static constexpr struct {
+    double ck[10], atan_k[10];
+    float nine;
+  } kTable = {{0.0, 0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875, 1.0, 0.0},
+              {0.0, 0.12435499454676144, 0.24497866312686414, 0.35877067027057225, 0.46364760900080609,
+               0.55859931534356244, 0.64350110879328437, 0.71882999962162453, 0.78539816339744828, 0.0},
+              9.0f};
+  const auto* t = Opaque(&kTable);
   const float hf = static_cast<float>(hi);
   const float eighths = 8.0f * static_cast<float>(lo) / std::max(hf, std::numeric_limits<float>::min()) + 0.5f;
   // in [0.5, 8.5] but for an infinity or a NaN (8 lo beyond the float range, a NaN or an
-  // infinite lo or hi), which the minimum with 9 ((b < a) ? b : a) takes to 9. The 9 is
-  // hidden from the compiler, which would otherwise branch on the known result.
-  float nine = 9.0f;
-  asm("" : "+x"(nine));
-  const int k = static_cast<int>(std::min(nine, eighths));
-  *ck = Opaque(kEighths)[k];
-  *atan_k = Opaque(kAtanK8)[k];
+  // infinite lo or hi), which the minimum with 9 ((b < a) ? b : a) takes to 9 (the 9 read
+  // from the hidden table: a known one would make the compiler branch on the result).
+  const int64_t k = static_cast<int64_t>(std::min(t->nine, eighths));
+  *ck = t->ck[k];
+  *atan_k = t->atan_k[k];
 }
 // the first `lanes` lanes of two (the rest 0).
 template <int kLanes>
@@ -387,6 +385,12 @@ inline double Spread(V2 p1, V2 p3) {
   const V2 s = Lo(p1, p3) + Hi(p1, p3);
   return s[0] + s[1];
 }
+// ((x1 + y1) + (x3 + y3)) + ((a12 + a23) + a1) finite: no NaN or infinity anywhere.
+inline bool Finite(V2 p1, V2 p3, V2 diff, double a1) {
+  const V2 s = Lo(p1, p3) + Hi(p1, p3);
+  const V2 sums = Lo(s, diff) + Hi(s, diff);  // {(x1 + y1) + (x3 + y3), a12 + a23}
+  return std::isfinite(sums[0] + (sums[1] + a1));
+}
 // beacon 1 or 3 at beacon 2 (x and y both 0), or beacons 1 and 3 at one spot.
 inline bool Coincident(V2 p1, V2 p3) {
   const U2 at2 = std::bit_cast<U2>(Lo(p1, p3) == 0.0) & std::bit_cast<U2>(Hi(p1, p3) == 0.0);
@@ -436,8 +440,8 @@ TotalResult Total(const std::array<Eigen::Vector2d, 3>& beacons_m, const std::ar
   // beacon coordinates relative to beacon 2; a NaN or an infinity anywhere makes their sum
   // with the bearing differences (and with a1, for the heading) NaN or infinite.
   const V2 p1 = Load(beacons_m[0]) - b2, p3 = Load(beacons_m[2]) - b2;
-  const double a12 = a2 - a1, a23 = a3 - a2;
-  if (!std::isfinite(Spread(p1, p3) + ((a12 + a23) + a1)))
+  const V2 diff = V2{a2, a3} - V2{a1, a2};  // {a12, a23}
+  if (!Finite(p1, p3, diff, a1))
     return Result(TotalStatus::kInvalidInput, "a beacon coordinate or a bearing is not a finite number");
   const Frame<double> f = MakeFrame(p1, p3);
   // coincident beacons make x1 y3 - x3 y1 zero (so do beacons on a line: tried then).
@@ -445,7 +449,7 @@ TotalResult Total(const std::array<Eigen::Vector2d, 3>& beacons_m, const std::ar
     return Result(TotalStatus::kCoincidentBeacons, "two beacons are at the same spot");
   // sines and cosines of the bearing differences a12 = a2 - a1 and a23 = a3 - a2.
   V2 sn, cs;
-  SinCos(V2{a12, a23}, &sn, &cs);
+  SinCos(diff, &sn, &cs);
   const Core<double> o = Solve(f, sn, cs);
   if (!OffCircle(o, f))
     return Result(TotalStatus::kOnCircle,
