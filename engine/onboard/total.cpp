@@ -455,14 +455,11 @@ TotalResult Total(const std::array<Eigen::Vector2d, 3>& beacons_m, const std::ar
     return Result(TotalStatus::kOnCircle,
                   "the robot is on the circle (or line) through the three beacons: no unique position", V2{}, 0.0,
                   INFINITY);
-  // outside [0, 2 pi) (-0 included, which WrapTwoPi keeps): the bits of a double with its
-  // sign clear grow with it.
-  double h = Heading(o.v, a1);
-  if (std::bit_cast<uint64_t>(h) >= std::bit_cast<uint64_t>(kTwoPi)) h = WrapTwoPi(h);
   const V2 pos = b2 + o.p;
   // exact reprojection test, (v . w) |v . w| >= cos t |cos t| |v|^2 |w|^2, tried only when
   // the sufficient one fails.
   const double t = options.max_residual_rad;
+  bool consistent = true;
   if (!Surely(o, t)) {
     const double ct = std::cos(t), cc = ct * std::abs(ct);
     auto within = [&](V2 w) {
@@ -470,12 +467,18 @@ TotalResult Total(const std::array<Eigen::Vector2d, 3>& beacons_m, const std::ar
       const double dot = vx * wx + vy * wy, cross = vx * wy - vy * wx;
       return dot * std::abs(dot) >= cc * (dot * dot + cross * cross);
     };
-    if (!(within(o.w1) && within(o.w2) && within(o.w3)))
-      return Result(TotalStatus::kInconsistent,
-                    "a bearing reprojected from the fix is off by more than the tolerance: the bearings are not of "
-                    "one pose",
-                    pos, h, o.reliability);
+    consistent = within(o.w1) && within(o.w2) && within(o.w3);
   }
+  // the heading last, the longest chain of dependent operations (the rest runs beside it).
+  // Outside [0, 2 pi) (-0 included, which WrapTwoPi keeps): the bits of a double with its
+  // sign clear grow with it.
+  double h = Heading(o.v, a1);
+  if (std::bit_cast<uint64_t>(h) >= std::bit_cast<uint64_t>(kTwoPi)) h = WrapTwoPi(h);
+  if (!consistent)
+    return Result(TotalStatus::kInconsistent,
+                  "a bearing reprojected from the fix is off by more than the tolerance: the bearings are not of one "
+                  "pose",
+                  pos, h, o.reliability);
   return Result(TotalStatus::kOk, "ok", pos, h, o.reliability);
 }
 
