@@ -43,10 +43,6 @@ template <class L>
 Two<L> operator&(Two<L> p, Two<L> q) {
   return {p.a & q.a, p.b & q.b};
 }
-template <class L>
-Two<L> operator-(Two<L> p) {
-  return {-p.a, -p.b};
-}
 
 // the pair of a lane type: V2 for one pose, Two<V2> for two.
 template <class T>
@@ -56,10 +52,6 @@ struct PairOf {
 template <>
 struct PairOf<double> {
   using type = V2;
-};
-template <>
-struct PairOf<uint64_t> {
-  using type = U2;
 };
 template <class T>
 using Pair = typename PairOf<T>::type;
@@ -94,9 +86,13 @@ template <class L>
 Two<L> Swap(Two<L> p) {
   return {p.b, p.a};
 }
+inline U2 Bits(V2 x) { return std::bit_cast<U2>(x); }
+inline V2 Real(U2 b) { return std::bit_cast<V2>(b); }
+constexpr uint64_t kSignBit = uint64_t{1} << 63;
+
 // {-p0, p1} and {p0, -p1} (a sign flip, one xor for a V2).
-inline V2 NegLane0(V2 p) { return std::bit_cast<V2>(std::bit_cast<U2>(p) ^ U2{uint64_t{1} << 63, 0}); }
-inline V2 NegLane1(V2 p) { return std::bit_cast<V2>(std::bit_cast<U2>(p) ^ U2{0, uint64_t{1} << 63}); }
+inline V2 NegLane0(V2 p) { return Real(Bits(p) ^ U2{kSignBit, 0}); }
+inline V2 NegLane1(V2 p) { return Real(Bits(p) ^ U2{0, kSignBit}); }
 inline Two<V2> NegLane0(Two<V2> p) { return {-p.a, p.b}; }
 inline Two<V2> NegLane1(Two<V2> p) { return {p.a, -p.b}; }
 // {-p1, p0}: the vector turned by a quarter turn.
@@ -104,10 +100,6 @@ template <class P>
 P Perp(P p) {
   return NegLane0(Swap(p));
 }
-
-inline U2 Bits(V2 x) { return std::bit_cast<U2>(x); }
-inline V2 Real(U2 b) { return std::bit_cast<V2>(b); }
-constexpr uint64_t kSignBit = uint64_t{1} << 63;
 
 // all ones where the sign bit is set (-0 and negative NaN included).
 template <class U>
@@ -203,7 +195,7 @@ inline void NearestEighth(double lo, double hi, double* ck, double* atan_k) {
   *ck = t->ck[k];
   *atan_k = t->atan_k[k];
 }
-// the first `lanes` lanes of two (the rest 0).
+// the first kLanes lanes of two (the rest 0).
 template <int kLanes>
 void NearestEighth(V2 lo, V2 hi, V2* ck, V2* atan_k) {
   *ck = V2{};
@@ -216,7 +208,7 @@ void NearestEighth(V2 lo, V2 hi, V2* ck, V2* atan_k) {
   }
 }
 
-// atan2 to within an ulp or two, without branches, in the first `lanes` lanes: the ratio
+// atan2 to within an ulp or two, without branches, in the first kLanes lanes: the ratio
 // t = min/max in [0, 1] is reduced by the nearest k/8, atan t = atan(k/8) + atan u with
 // u = (min - max k/8) / (max + min k/8), |u| <= 1/16, whose Taylor series to u^11 is exact
 // to 2e-17 (c - z k written c + z (-k)); then the octant by sign flips.
@@ -265,11 +257,11 @@ inline V2 Heading(Two<V2> v, V2 a1) { return AddTurnsBelowZero(Atan2<2>(v.b, v.a
 // the construction takes.
 template <class T>
 struct Frame {
-  Pair<T> p1, p3;          // {x1, y1}, {x3, y3}
-  Pair<T> x13, y13;        // {x1, x3}, {y1, y3}
-  Pair<T> y1m3, mx13;      // {y1, -y3}, {-x1, x3}
-  T dot13, cross13;        // x1 x3 + y1 y3, x1 y3 - x3 y1
-  T circle;                // (tolerance spread)^2, the spread the largest |coordinate|
+  Pair<T> p1, p3;      // {x1, y1}, {x3, y3}
+  Pair<T> x13, y13;    // {x1, x3}, {y1, y3}
+  Pair<T> y1m3, mx13;  // {y1, -y3}, {-x1, x3}
+  T dot13, cross13;    // x1 x3 + y1 y3, x1 y3 - x3 y1
+  T circle;            // (tolerance spread)^2, the spread the largest |coordinate|
 };
 
 inline Frame<double> MakeFrame(V2 p1, V2 p3) {
@@ -291,7 +283,7 @@ inline Frame<double> MakeFrame(V2 p1, V2 p3) {
 // the same frame in both lanes.
 inline Two<V2> Widen(V2 p) { return {Splat(p[0]), Splat(p[1])}; }
 inline Frame<V2> Widen(const Frame<double>& f) {
-  return {Widen(f.p1),   Widen(f.p3),          Widen(f.x13),           Widen(f.y13),         Widen(f.y1m3),
+  return {Widen(f.p1),    Widen(f.p3),     Widen(f.x13),      Widen(f.y13),   Widen(f.y1m3),
           Widen(f.mx13), Splat(f.dot13), Splat(f.cross13), Splat(f.circle)};
 }
 
@@ -299,8 +291,8 @@ inline Frame<V2> Widen(const Frame<double>& f) {
 // relative to beacon 2, reliability, the heading's direction, and what the checks need.
 template <class T>
 struct Core {
-  T d2, s1223;       // the on-circle test: d2 against s1223
-  Pair<T> p;         // robot - beacon 2
+  T d2, s1223;  // the on-circle test: d2 against s1223
+  Pair<T> p;    // robot - beacon 2
   T reliability;
   Pair<T> v, w1, w2, w3;  // v along heading + a1 (Heading); w1..w3 the reprojection test
 };

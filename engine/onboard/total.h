@@ -59,7 +59,8 @@ TotalResult Total(const std::array<Eigen::Vector2d, 3>& beacons_m, const std::ar
 
 // Total of many bearing sets from the same three beacons: out[i] is Total(beacons_m,
 // bearings_rad[i], options), the same numbers, two sets computed at once in the lanes of
-// one register (about half the cost per set; docs/performance.md).
+// one register where Total packs one set's pairs (x and y, a12 and a23) in them (about two
+// thirds of Total's time per set; docs/performance.md).
 void TotalBatch(const std::array<Eigen::Vector2d, 3>& beacons_m, const std::array<double, 3>* bearings_rad, size_t n,
                 TotalResult* out, const TotalOptions& options = {});
 
