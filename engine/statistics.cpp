@@ -39,10 +39,13 @@ class VisibleBursts {
     const double end = x + window_bits_;
     bool found = false, open = false;
     double start = 0.0;
-    for (int64_t i = static_cast<int64_t>(std::floor(x));; ++i) {
+    const int64_t first_bit = static_cast<int64_t>(std::floor(x));
+    // the bit of the code under bit i, stepped along with i (no division a bit).
+    size_t at = static_cast<size_t>(((first_bit % length()) + length()) % length());
+    for (int64_t i = first_bit;; ++i, at = at + 1 == code_.bits.size() ? 0 : at + 1) {
       const double bit_start = static_cast<double>(i);
       const bool in = bit_start < end;
-      const bool bit_on = in && On(i);
+      const bool bit_on = in && code_.bits[at] != 0;
       if (bit_on && !open) {
         start = std::max(x, bit_start);
         open = true;
@@ -60,8 +63,6 @@ class VisibleBursts {
   }
 
  private:
-  bool On(int64_t i) const { return code_.bits[static_cast<size_t>(((i % length()) + length()) % length())] != 0; }
-
   const Code& code_;
   double window_bits_;
   double min_bits_;

@@ -1,6 +1,7 @@
 #include "calibration.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace beams {
@@ -9,35 +10,27 @@ namespace {
 
 bool Finite(double v) { return std::isfinite(v); }
 
-// the slopes of the monotone piecewise cubic at every knot (Fritsch-Carlson: harmonic
-// means inside, a limited three-point formula at the ends, 0 at a local extremum).
-std::vector<double> PchipSlopes(const std::vector<CalibrationKnot>& k) {
+// the slope of the monotone piecewise cubic at knot i (Fritsch-Carlson: harmonic means
+// inside, a limited three-point formula at the ends, 0 at a local extremum); from the
+// neighbouring knots only, so an evaluation needs no slope of the whole table.
+double PchipSlope(const std::vector<CalibrationKnot>& k, size_t i) {
   const size_t n = k.size();
-  std::vector<double> m(n, 0.0);
-  if (n < 2) return m;
-  std::vector<double> h(n - 1), d(n - 1);
-  for (size_t i = 0; i + 1 < n; ++i) {
-    h[i] = k[i + 1].window_rad - k[i].window_rad;
-    d[i] = (k[i + 1].bias_rad - k[i].bias_rad) / h[i];
-  }
-  if (n == 2) {
-    m[0] = m[1] = d[0];
-    return m;
-  }
-  for (size_t i = 1; i + 1 < n; ++i) {
-    if (d[i - 1] * d[i] <= 0.0) continue;
-    const double w1 = 2.0 * h[i] + h[i - 1], w2 = h[i] + 2.0 * h[i - 1];
-    m[i] = (w1 + w2) / (w1 / d[i - 1] + w2 / d[i]);
-  }
+  if (n < 2) return 0.0;
+  auto h = [&](size_t j) { return k[j + 1].window_rad - k[j].window_rad; };
+  auto d = [&](size_t j) { return (k[j + 1].bias_rad - k[j].bias_rad) / h(j); };
+  if (n == 2) return d(0);
   auto end = [](double h0, double h1, double d0, double d1) {
     double s = ((2.0 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
     if (s * d0 <= 0.0) return 0.0;
     if (d0 * d1 <= 0.0 && std::abs(s) > std::abs(3.0 * d0)) s = 3.0 * d0;
     return s;
   };
-  m[0] = end(h[0], h[1], d[0], d[1]);
-  m[n - 1] = end(h[n - 2], h[n - 3], d[n - 2], d[n - 3]);
-  return m;
+  if (i == 0) return end(h(0), h(1), d(0), d(1));
+  if (i == n - 1) return end(h(n - 2), h(n - 3), d(n - 2), d(n - 3));
+  const double d0 = d(i - 1), d1 = d(i);
+  if (d0 * d1 <= 0.0) return 0.0;
+  const double w1 = 2.0 * h(i) + h(i - 1), w2 = h(i) + 2.0 * h(i - 1);
+  return (w1 + w2) / (w1 / d0 + w2 / d1);
 }
 
 }  // namespace
@@ -86,7 +79,7 @@ bool CodeCalibration::Validate(std::string* why) const {
 
 const CodeCalibration* Calibration::Find(const Code& code) const {
   for (const CodeCalibration& c : codes)
-    if (SameInLoop(Code{c.code, c.bits}, code)) return &c;
+    if (SameInLoop(c.bits, code.bits)) return &c;
   return nullptr;
 }
 
@@ -94,7 +87,7 @@ bool Calibration::Validate(std::string* why) const {
   for (size_t i = 0; i < codes.size(); ++i) {
     if (!codes[i].Validate(why)) return false;
     for (size_t j = 0; j < i; ++j) {
-      if (SameInLoop(Code{codes[j].code, codes[j].bits}, Code{codes[i].code, codes[i].bits})) {
+      if (SameInLoop(codes[j].bits, codes[i].bits)) {
         if (why) *why = codes[i].code + ": expected one table per code, " + codes[j].code + " is the same code";
         return false;
       }
@@ -117,13 +110,12 @@ BiasCorrectionResult Evaluate(const CodeCalibration& t, double window_rad) {
     r.bias_sigma_rad = end.bias_sigma_rad + std::abs(slope * (window_rad - end.window_rad));
     r.sigma_rad = end.sigma_rad;
   };
-  const std::vector<double> m = PchipSlopes(k);
   if (window_rad <= k.front().window_rad) {
-    flat(k.front(), m.front());
+    flat(k.front(), PchipSlope(k, 0));
     return r;
   }
   if (window_rad >= k.back().window_rad) {
-    flat(k.back(), m.back());
+    flat(k.back(), PchipSlope(k, k.size() - 1));
     return r;
   }
   const size_t i = static_cast<size_t>(
@@ -132,10 +124,11 @@ BiasCorrectionResult Evaluate(const CodeCalibration& t, double window_rad) {
   const double h = k[i + 1].window_rad - k[i].window_rad;
   const double s = (window_rad - k[i].window_rad) / h;
   const double s2 = s * s, s3 = s2 * s;
-  r.bias_rad = (2.0 * s3 - 3.0 * s2 + 1.0) * k[i].bias_rad + (s3 - 2.0 * s2 + s) * h * m[i] +
-               (-2.0 * s3 + 3.0 * s2) * k[i + 1].bias_rad + (s3 - s2) * h * m[i + 1];
-  r.slope = ((6.0 * s2 - 6.0 * s) * (k[i].bias_rad - k[i + 1].bias_rad)) / h + (3.0 * s2 - 4.0 * s + 1.0) * m[i] +
-            (3.0 * s2 - 2.0 * s) * m[i + 1];
+  const std::array<double, 2> m = {PchipSlope(k, i), PchipSlope(k, i + 1)};
+  r.bias_rad = (2.0 * s3 - 3.0 * s2 + 1.0) * k[i].bias_rad + (s3 - 2.0 * s2 + s) * h * m[0] +
+               (-2.0 * s3 + 3.0 * s2) * k[i + 1].bias_rad + (s3 - s2) * h * m[1];
+  r.slope = ((6.0 * s2 - 6.0 * s) * (k[i].bias_rad - k[i + 1].bias_rad)) / h + (3.0 * s2 - 4.0 * s + 1.0) * m[0] +
+            (3.0 * s2 - 2.0 * s) * m[1];
   r.bias_sigma_rad = (1.0 - s) * k[i].bias_sigma_rad + s * k[i + 1].bias_sigma_rad;
   r.sigma_rad = (1.0 - s) * k[i].sigma_rad + s * k[i + 1].sigma_rad;
   return r;

@@ -79,15 +79,34 @@ std::vector<Run> CyclicRuns(const Code& code) {
   return runs;
 }
 
-bool IsRotation(const Code& a, const Code& b) {
-  const size_t n = a.bits.size();
-  if (b.bits.size() != n) return false;
+namespace {
+
+// true if the first n bits at b are a rotation of the first n at a.
+bool IsRotation(const uint8_t* a, const uint8_t* b, size_t n) {
   for (size_t k = 0; k < n; ++k) {
     bool same = true;
-    for (size_t m = 0; m < n && same; ++m) same = a.bits[(m + k) % n] == b.bits[m];
+    for (size_t m = 0; m < n && same; ++m) same = a[(m + k) % n] == b[m];
     if (same) return true;
   }
   return false;
+}
+
+// the length of the shortest prefix whose repetition is the bits.
+size_t Period(const std::vector<uint8_t>& bits) {
+  const size_t n = bits.size();
+  for (size_t p = 1; p < n; ++p) {
+    if (n % p != 0) continue;
+    bool periodic = true;
+    for (size_t m = p; m < n && periodic; ++m) periodic = bits[m] == bits[m - p];
+    if (periodic) return p;
+  }
+  return n;
+}
+
+}  // namespace
+
+bool IsRotation(const Code& a, const Code& b) {
+  return b.bits.size() == a.bits.size() && IsRotation(a.bits.data(), b.bits.data(), a.bits.size());
 }
 
 bool HasSelfRotation(const Code& code) {
@@ -101,22 +120,18 @@ bool HasSelfRotation(const Code& code) {
 }
 
 Code PrimitiveCode(const Code& code) {
-  const size_t n = code.bits.size();
-  for (size_t p = 1; p < n; ++p) {
-    if (n % p != 0) continue;
-    bool periodic = true;
-    for (size_t m = p; m < n && periodic; ++m) periodic = code.bits[m] == code.bits[m - p];
-    if (periodic) {
-      Code root;
-      root.name = code.name;
-      root.bits.assign(code.bits.begin(), code.bits.begin() + static_cast<std::ptrdiff_t>(p));
-      return root;
-    }
-  }
-  return code;
+  Code root;
+  root.name = code.name;
+  root.bits.assign(code.bits.begin(), code.bits.begin() + static_cast<std::ptrdiff_t>(Period(code.bits)));
+  return root;
 }
 
-bool SameInLoop(const Code& a, const Code& b) { return IsRotation(PrimitiveCode(a), PrimitiveCode(b)); }
+bool SameInLoop(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
+  const size_t p = Period(a);
+  return Period(b) == p && IsRotation(a.data(), b.data(), p);
+}
+
+bool SameInLoop(const Code& a, const Code& b) { return SameInLoop(a.bits, b.bits); }
 
 bool CheckFamilyDistinct(const std::vector<Code>& codes, std::string* why, std::string* note) {
   for (size_t i = 0; i < codes.size(); ++i) {

@@ -55,6 +55,7 @@ Code PrimitiveCode(const Code& code);
 // true if the two codes emit the same signal in a loop: their primitive codes are
 // rotations of each other ("0101" and "1010", but also "111110" and "111110111110").
 bool SameInLoop(const Code& a, const Code& b);
+bool SameInLoop(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b);  // the same, on bits
 
 // the loop-emission check of section IV-D, 2 for a family: no two codes are the same in a
 // loop. Returns false and sets *why naming the codes. A code that equals one of its own
