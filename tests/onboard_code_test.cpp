@@ -67,6 +67,32 @@ TEST(Code, RotationsAreDetected) {
   EXPECT_NE(why.find("same loop"), std::string::npos);
 }
 
+TEST(Code, SameInLoopIsRotationOfPrimitivesForEveryShortCode) {
+  // brute force over every pair of bit strings of 1 to 6 bits: two strings emit the same
+  // loop exactly when one repeated to the common length is a rotation of the other.
+  std::vector<Code> codes;
+  for (size_t n = 1; n <= 6; ++n) {
+    for (unsigned v = 0; v < (1u << n); ++v) {
+      Code c;
+      for (size_t i = 0; i < n; ++i) c.bits.push_back(static_cast<uint8_t>((v >> i) & 1u));
+      codes.push_back(c);
+    }
+  }
+  auto repeated = [](const Code& c, size_t n) {
+    Code r;
+    for (size_t i = 0; i < n; ++i) r.bits.push_back(c.bits[i % c.bits.size()]);
+    return r;
+  };
+  for (const Code& a : codes) {
+    for (const Code& b : codes) {
+      const size_t n = a.bits.size() * b.bits.size();
+      const bool expected = IsRotation(repeated(a, n), repeated(b, n));
+      ASSERT_EQ(SameInLoop(a, b), expected) << BitString(a) << " " << BitString(b);
+      ASSERT_EQ(SameInLoop(a.bits, b.bits), expected) << BitString(a) << " " << BitString(b);
+    }
+  }
+}
+
 TEST(Code, ParseRejectsBadText) {
   std::string why;
   EXPECT_FALSE(ParseCode("1102", &why));

@@ -85,7 +85,7 @@ namespace {
 bool IsRotation(const uint8_t* a, const uint8_t* b, size_t n) {
   for (size_t k = 0; k < n; ++k) {
     bool same = true;
-    for (size_t m = 0; m < n && same; ++m) same = a[(m + k) % n] == b[m];
+    for (size_t m = 0, i = k; m < n && same; ++m, i = i + 1 == n ? 0 : i + 1) same = a[i] == b[m];
     if (same) return true;
   }
   return false;
@@ -127,6 +127,8 @@ Code PrimitiveCode(const Code& code) {
 }
 
 bool SameInLoop(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
+  // of one length, a rotation of the whole is one of the primitive codes (and has its period).
+  if (a.size() == b.size()) return IsRotation(a.data(), b.data(), a.size());
   const size_t p = Period(a);
   return Period(b) == p && IsRotation(a.data(), b.data(), p);
 }
