@@ -20,6 +20,7 @@ add_executable(beams_onboard_tests
   onboard_geometry_test.cpp
   onboard_least_squares_test.cpp
   onboard_total_test.cpp
+  onboard_units_test.cpp
   $<TARGET_OBJECTS:beams_onboard_headers_check>
 )
 target_compile_definitions(beams_onboard_tests PRIVATE BEAMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "engine/onboard/units.h"
 
 namespace beams {
@@ -89,6 +91,20 @@ TEST(Code, SameInLoopIsRotationOfPrimitivesForEveryShortCode) {
       const bool expected = IsRotation(repeated(a, n), repeated(b, n));
       ASSERT_EQ(SameInLoop(a, b), expected) << BitString(a) << " " << BitString(b);
       ASSERT_EQ(SameInLoop(a.bits, b.bits), expected) << BitString(a) << " " << BitString(b);
+    }
+  }
+  // long codes, around the 64 bits of a word: every rotation is found, one bit changed is not.
+  for (size_t n : {63, 64, 65, 100}) {
+    Code c;
+    for (size_t i = 0; i < n; ++i) c.bits.push_back(static_cast<uint8_t>((i * i + i / 3) % 5 < 2));
+    for (size_t k = 0; k < n; k += 7) {
+      Code r = c;
+      std::rotate(r.bits.begin(), r.bits.begin() + static_cast<std::ptrdiff_t>(k), r.bits.end());
+      EXPECT_TRUE(IsRotation(c, r)) << n << " " << k;
+      EXPECT_TRUE(SameInLoop(r, c)) << n << " " << k;
+      r.bits[k / 2] ^= 1u;
+      EXPECT_FALSE(IsRotation(c, r)) << n << " " << k;
+      EXPECT_FALSE(SameInLoop(r, c)) << n << " " << k;
     }
   }
 }
