@@ -2,13 +2,17 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
-#include <functional>
 #include <cstdio>
+#include <functional>
+#include <iterator>
+#include <mutex>
 
 #include "engine/odometry.h"
 #include "engine/pose.h"
 #include "engine/simulate.h"
+#include "engine/thread_pool.h"
 #include "engine/trajectory.h"
 #include "engine/onboard/units.h"
 
@@ -115,11 +119,11 @@ class RobotTracker {
   }
 
   // false when `go` stopped the run (the turns stepped until then are all consumed).
-  bool Run(std::vector<TrackTurn>* out, bool keep, const std::function<bool(int)>& go) {
+  bool Run(std::vector<TrackTurn>* out, bool keep, const std::function<bool()>& go) {
     std::vector<TurnRecord> done;
     bool stopped = false;
     for (int k = 0; k < turns_ && !stopped; ++k) {
-      stopped = !go(k);
+      stopped = !go();
       if (stopped) break;
       run_.Step(&done);
       for (const TurnRecord& rec : done) Consume(rec, out, keep);
@@ -613,18 +617,49 @@ TrackResult Track(const SceneDef& scene, const TrackOptions& options, const Prog
   result.turns_per_robot = std::max(1, static_cast<int>(std::floor(duration / turn_s)));
   result.duration_s = std::max(duration, turn_s);
 
-  std::vector<SummarySums> sums;
+  // each robot on its own (its sweep, odometry and trackers; the shared tables give the same
+  // values whoever fills them), results in robot order.
+  std::vector<int> robots;
+  for (size_t r = 0; r < scene.robots.size(); ++r)
+    if (options.robot < 0 || static_cast<int>(r) == options.robot) robots.push_back(static_cast<int>(r));
+  struct Part {
+    bool started = false, stopped = false;
+    std::vector<TrackTurn> turns;
+    TrackSummary summary;
+    SummarySums sums;
+  };
+  std::vector<Part> parts(robots.size());
   const int64_t total = static_cast<int64_t>(tracked) * result.turns_per_robot;
-  int64_t before = 0;  // robot-turns of the robots already tracked
-  for (size_t r = 0; r < scene.robots.size() && !result.stopped; ++r) {
-    if (options.robot >= 0 && static_cast<int>(r) != options.robot) continue;
-    RobotTracker tracker(scene, static_cast<int>(r), result.duration_s, result.turns_per_robot);
-    result.stopped = !tracker.Run(&result.turns, options.keep_turns,
-                                  [&](int k) { return !progress || progress(before + k, total); });
-    result.robots.push_back(tracker.Summary());
-    sums.push_back(tracker.sums());
-    before += result.turns_per_robot;
+  std::mutex progress_mutex;  // one progress call at a time
+  int64_t started_turns = 0;  // robot-turns begun, every robot together
+  std::atomic<bool> stop{false};
+  auto go = [&] {
+    if (stop.load()) return false;
+    if (!progress) return true;
+    const std::lock_guard<std::mutex> lock(progress_mutex);
+    if (!stop.load() && !progress(started_turns++, total)) stop.store(true);
+    return !stop.load();
+  };
+  ThreadPool pool(std::min(ResolveThreads(options.threads), static_cast<int>(robots.size())));
+  pool.For(robots.size(), [&](size_t i, int) {
+    if (stop.load()) return;
+    Part& part = parts[i];
+    part.started = true;
+    RobotTracker tracker(scene, robots[i], result.duration_s, result.turns_per_robot);
+    part.stopped = !tracker.Run(&part.turns, options.keep_turns, go);
+    part.summary = tracker.Summary();
+    part.sums = tracker.sums();
+  });
+  std::vector<SummarySums> sums;
+  for (Part& part : parts) {
+    if (!part.started) continue;
+    result.stopped = result.stopped || part.stopped;
+    result.turns.insert(result.turns.end(), std::make_move_iterator(part.turns.begin()),
+                        std::make_move_iterator(part.turns.end()));
+    result.robots.push_back(part.summary);
+    sums.push_back(part.sums);
   }
+  result.stopped = result.stopped || stop.load();
   if (progress && !result.stopped) progress(total, total);
   result.all = Merge(result.robots, sums);
   result.ok = true;

@@ -33,6 +33,7 @@ struct TrackOptions {
   int robot = -1;           // -1: every robot of the scene
   double duration_s = 0.0;  // 0: the scene's tracking.duration_s, else the longest trajectory
   bool keep_turns = true;   // keep the per-turn estimates (false: summaries only)
+  int threads = 0;          // robots tracked at once (0: every hardware thread); the same numbers on any
 
   bool Validate(std::string* why) const;
 };
@@ -120,7 +121,8 @@ inline constexpr double kMaxOdometryReadings = 1e7;
 inline constexpr double kMaxKeptTrackTurns = 2e5;
 
 // `progress` (engine/progress.h) counts robot-turns; when it returns false the run stops
-// there and the summaries cover the turns run so far.
+// there and the summaries cover the turns run so far (of the robots started by then: the
+// robots are independent and tracked on `threads` at once, each its own numbers).
 TrackResult Track(const SceneDef& scene, const TrackOptions& options = {}, const ProgressFn& progress = {});
 
 // the instant a turn's estimates refer to: the middle of the turn.

@@ -28,6 +28,7 @@ struct TrackCliOptions {
   std::string robot;
   Format format = Format::kTable;
   bool summary = false;
+  int threads = 0;  // 0: every hardware thread
 };
 
 constexpr TrackMethod kMethods[kTrackMethods] = {TrackMethod::kRaw, TrackMethod::kCompensated, TrackMethod::kEkf};
@@ -156,6 +157,7 @@ int RunTrack(const TrackCliOptions& opt) {
     }
   }
   to.keep_turns = !opt.summary;
+  to.threads = opt.threads;
   CatchInterrupt catching;
   Progress progress("beams track", 0, "robot-turns");
   const TrackResult r = Track(scene, to, [&](int64_t done, int64_t total) {
@@ -199,6 +201,10 @@ void RegisterTrack(CLI::App& app) {
                cmd->add_option("--robot", opt->robot, "track only this robot (the others still move and occlude)");
                AddFormatOption(cmd, &opt->format, /*with_csv=*/false);
                cmd->add_flag("--summary", opt->summary, "only the RMS summary, no per-turn lines");
+               cmd->add_option("--threads", opt->threads,
+                               "worker threads, one robot each at a time (0: all hardware threads; same output on any)")
+                   ->check(CLI::Range(0, 1024))
+                   ->default_val(0);
                return [opt] { return RunTrack(*opt); };
              });
 }
