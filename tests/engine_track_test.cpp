@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
 
 #include "engine/onboard/units.h"
 
@@ -150,6 +151,59 @@ TEST(Track, SameSceneSameNumbers) {
   for (size_t i = 0; i < a.turns.size(); ++i)
     for (int m = 0; m < kTrackMethods; ++m)
       EXPECT_EQ(a.turns[i].methods[static_cast<size_t>(m)].pose.pos_m, b.turns[i].methods[static_cast<size_t>(m)].pose.pos_m);
+}
+
+// three robots driving (with odometry noise) around the four beacons, and each other.
+SceneDef ThreeRobots() {
+  SceneDef s = FourBeacons();
+  s.robots[0].odometry = OdometryDef{};
+  s.robots[0].trajectory.segments.push_back(SegmentDef{5.0, 0.2, 0.5});
+  for (const auto& [name, x_m, yaw] : {std::tuple{"second", 2.2, -0.7}, std::tuple{"third", 1.0, 1.2}}) {
+    RobotDef r = s.robots[0];
+    r.name = name;
+    r.pose.pos_m = {x_m, 1.2};
+    r.trajectory.segments = {SegmentDef{5.0, 0.15, yaw}};
+    s.robots.push_back(r);
+  }
+  return s;
+}
+
+TEST(Track, RobotsOnThreadsGiveTheNumbersOfOneThread) {
+  const SceneDef s = ThreeRobots();
+  TrackOptions one, three;
+  one.threads = 1;
+  three.threads = 3;
+  const TrackResult a = Track(s, one), b = Track(s, three);
+  ASSERT_TRUE(a.ok) << a.message;
+  ASSERT_EQ(a.turns.size(), 3u * static_cast<size_t>(a.turns_per_robot));
+  ASSERT_EQ(b.turns.size(), a.turns.size());
+  for (size_t i = 0; i < a.turns.size(); ++i) {
+    // robot-major, then turn order, whichever thread ran the robot.
+    EXPECT_EQ(b.turns[i].robot, static_cast<int>(i) / a.turns_per_robot);
+    EXPECT_EQ(b.turns[i].turn, a.turns[i].turn);
+    ASSERT_EQ(b.turns[i].bearings.size(), a.turns[i].bearings.size());
+    for (size_t k = 0; k < a.turns[i].bearings.size(); ++k)
+      EXPECT_EQ(b.turns[i].bearings[k].bearing_rad, a.turns[i].bearings[k].bearing_rad);
+    for (size_t m = 0; m < kTrackMethods; ++m) {
+      EXPECT_EQ(b.turns[i].methods[m].pose.pos_m, a.turns[i].methods[m].pose.pos_m);
+      EXPECT_EQ(b.turns[i].methods[m].pose.heading_rad, a.turns[i].methods[m].pose.heading_rad);
+    }
+  }
+  ASSERT_EQ(b.robots.size(), 3u);
+  for (size_t m = 0; m < kTrackMethods; ++m) {
+    EXPECT_EQ(b.all.methods[m].rms_position_m, a.all.methods[m].rms_position_m);
+    EXPECT_EQ(b.all.methods[m].estimates, a.all.methods[m].estimates);
+    for (size_t r = 0; r < 3; ++r) EXPECT_EQ(b.robots[r].methods[m].rms_heading_rad, a.robots[r].methods[m].rms_heading_rad);
+  }
+  // a stop on several threads: the robot-turns begun before it are run, no more.
+  const TrackResult part = Track(s, three, [](int64_t done, int64_t) { return done < 10; });
+  ASSERT_TRUE(part.ok);
+  EXPECT_TRUE(part.stopped);
+  EXPECT_EQ(part.all.turns, 10);
+  EXPECT_EQ(part.turns.size(), 10u);
+  int turns = 0;
+  for (const TrackSummary& r : part.robots) turns += r.turns;
+  EXPECT_EQ(turns, 10);
 }
 
 TEST(Track, BadRequestsAreRefusedWithAMessage) {

@@ -1,5 +1,5 @@
 // Determinism (docs/design.md): the same scene and seed give byte-identical outputs, run twice
-// and with 1 or 2 threads, for simulate, study table2, map and render.
+// and with 1 or 2 threads, for simulate, study table2, map, track and render.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -78,6 +78,19 @@ TEST(Determinism, MapTwice) {
 TEST(Determinism, MapOneTwoThreeThreads) {
   auto with = [&](const char* threads) {
     return RunBeams({"map", kScene, "--grid-mm", "20", "--format", "json", "--threads", threads});
+  };
+  const auto one = with("1"), two = with("2"), three = with("3");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_GT(one.out.size(), 1000u);
+  EXPECT_EQ(one.out, two.out);
+  EXPECT_EQ(one.out, three.out);
+}
+
+// the robots of a match are tracked on threads, one robot each: the same bytes on 1, 2 and 3.
+TEST(Determinism, TrackOneTwoThreeThreads) {
+  auto with = [&](const char* threads) {
+    return RunBeams({"-q", "track", SourcePath("scenes/match.json"), "--duration", "10", "--format", "json",
+                     "--threads", threads});
   };
   const auto one = with("1"), two = with("2"), three = with("3");
   ASSERT_EQ(one.exit_code, 0) << one.err;
