@@ -2,7 +2,9 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 
 #include "total.h"
@@ -52,9 +54,17 @@ Pose2 Moved(const Pose2& p, const Eigen::Vector3d& step) {
 struct Fit {
   Pose2 pose;
   double chi2 = 0.0;
+  Eigen::Matrix3d normal;  // H at pose over the used observations
   int iterations = 0;
   bool converged = false;
 };
+
+// the same bits: two poses whose normal equations are the same numbers.
+bool Same(const Pose2& a, const Pose2& b) {
+  return std::bit_cast<uint64_t>(a.pos_m.x()) == std::bit_cast<uint64_t>(b.pos_m.x()) &&
+         std::bit_cast<uint64_t>(a.pos_m.y()) == std::bit_cast<uint64_t>(b.pos_m.y()) &&
+         std::bit_cast<uint64_t>(a.heading_rad) == std::bit_cast<uint64_t>(b.heading_rad);
+}
 
 // Levenberg-Marquardt from `start` on the used observations.
 Fit Refine(const Pose2& start, const std::vector<BearingObservation>& obs, const std::vector<bool>& use,
@@ -65,6 +75,10 @@ Fit Refine(const Pose2& start, const std::vector<BearingObservation>& obs, const
   Eigen::Vector3d g;
   f.chi2 = Normal(f.pose, obs, use, &h, &g);
   double lambda = 1e-9;
+  // the last trial refused: chi2 only decreases, so the same trial again is refused again.
+  Pose2 refused;
+  double refused_chi2 = 0.0;
+  bool has_refused = false;
   for (f.iterations = 0; f.iterations < opt.max_iterations; ++f.iterations) {
     Eigen::Matrix3d a = h;
     a.diagonal() *= 1.0 + lambda;
@@ -74,7 +88,7 @@ Fit Refine(const Pose2& start, const std::vector<BearingObservation>& obs, const
     // the normal equations at the trial too: kept when it is taken (one atan2 per bearing).
     Eigen::Matrix3d trial_h;
     Eigen::Vector3d trial_g;
-    const double chi2 = Normal(trial, obs, use, &trial_h, &trial_g);
+    const double chi2 = has_refused && Same(trial, refused) ? refused_chi2 : Normal(trial, obs, use, &trial_h, &trial_g);
     const double size = std::hypot(step.x(), step.y(), step.z());
     if (chi2 <= f.chi2) {
       f.pose = trial;
@@ -87,6 +101,9 @@ Fit Refine(const Pose2& start, const std::vector<BearingObservation>& obs, const
         break;
       }
     } else {
+      refused = trial;
+      refused_chi2 = chi2;
+      has_refused = true;
       if (size < opt.step_tolerance_m) {
         f.converged = true;
         break;
@@ -95,6 +112,7 @@ Fit Refine(const Pose2& start, const std::vector<BearingObservation>& obs, const
       if (lambda > 1e12) break;
     }
   }
+  f.normal = h;
   return f;
 }
 
@@ -297,11 +315,13 @@ PoseEstimate EstimatePose(const std::vector<BearingObservation>& obs, const Pose
   if (Count(use) < 3) use = all;
   Fit fit;
   int total_iterations = 0;
+  bool settled = false;  // `use` is the set fit was refined on
   for (int round = 0; round < 4; ++round) {
     fit = Refine(start, obs, use, opt);
     total_iterations += fit.iterations;
     std::vector<bool> next = Gate(fit.pose, obs, gate);
-    if (next == use || Count(next) < 3) break;
+    settled = next == use || Count(next) < 3;
+    if (settled) break;
     use = std::move(next);
     start = fit.pose;
   }
@@ -312,8 +332,8 @@ PoseEstimate EstimatePose(const std::vector<BearingObservation>& obs, const Pose
   e.used = Count(use);
   e.iterations = total_iterations;
   e.chi2 = fit.chi2;
-  Eigen::Matrix3d h;
-  Normal(fit.pose, obs, use, &h, nullptr);
+  Eigen::Matrix3d h = fit.normal;
+  if (!settled) Normal(fit.pose, obs, use, &h, nullptr);
   DistinctSpots(obs, use, &spots);
   if (!(Condition(h) > opt.singular_condition)) {
     e.status = Collinear(spots) ? PoseStatus::kCollinear : PoseStatus::kSingular;
