@@ -28,7 +28,13 @@ double ScaleWithWindow(double value, double reference_rad, double exponent, doub
 class VisibleBursts {
  public:
   VisibleBursts(const Code& code, double window_bits, double min_bits)
-      : code_(code), window_bits_(window_bits), min_bits_(min_bits) {}
+      : code_(code), window_bits_(window_bits), min_bits_(min_bits), same_(code.bits.size(), 1) {
+    // how many bits from each bit on are equal to it (cyclic; a constant code: its length).
+    const size_t n = code.bits.size();
+    for (size_t at = 0; at < n; ++at)
+      while (same_[at] < static_cast<int64_t>(n) && code.bits[(at + static_cast<size_t>(same_[at])) % n] == code.bits[at])
+        ++same_[at];
+  }
 
   int64_t length() const { return static_cast<int64_t>(code_.bits.size()); }
   double window_bits() const { return window_bits_; }
@@ -40,9 +46,9 @@ class VisibleBursts {
     bool found = false, open = false;
     double start = 0.0;
     const int64_t first_bit = static_cast<int64_t>(std::floor(x));
-    // the bit of the code under bit i, stepped along with i (no division a bit).
+    // the bit of the code under bit i, stepped along with i.
     size_t at = static_cast<size_t>(((first_bit % length()) + length()) % length());
-    for (int64_t i = first_bit;; ++i, at = at + 1 == code_.bits.size() ? 0 : at + 1) {
+    for (int64_t i = first_bit;;) {
       const double bit_start = static_cast<double>(i);
       const bool in = bit_start < end;
       const bool bit_on = in && code_.bits[at] != 0;
@@ -59,6 +65,13 @@ class VisibleBursts {
         }
       }
       if (!in) return found;
+      // open is bit_on now: the bits equal to this one that follow inside the window change
+      // nothing, so the next step is the next change of bit or the first bit out.
+      int64_t next = i + same_[at];
+      if (static_cast<double>(next) >= end) next = static_cast<int64_t>(std::ceil(end));
+      at += static_cast<size_t>(next - i);
+      if (at >= code_.bits.size()) at -= code_.bits.size();
+      i = next;
     }
   }
 
@@ -66,6 +79,7 @@ class VisibleBursts {
   const Code& code_;
   double window_bits_;
   double min_bits_;
+  std::vector<int64_t> same_;  // per bit of the code
 };
 
 }  // namespace
