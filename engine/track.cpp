@@ -659,7 +659,6 @@ TrackResult Track(const SceneDef& scene, const TrackOptions& options, const Prog
     result.robots.push_back(part.summary);
     sums.push_back(part.sums);
   }
-  result.stopped = result.stopped || stop.load();
   if (progress && !result.stopped) progress(total, total);
   result.all = Merge(result.robots, sums);
   result.ok = true;

@@ -83,13 +83,16 @@ namespace {
 
 // true if the first n bits at b are a rotation of the first n at a.
 bool IsRotation(const uint8_t* a, const uint8_t* b, size_t n) {
-  if (n <= 64) {
-    // as words (bit m of a word is bit m of the code): a rotation is two shifts.
-    uint64_t wa = 0, wb = 0;
-    for (size_t m = 0; m < n; ++m) {
-      wa |= static_cast<uint64_t>(a[m] != 0) << m;
-      wb |= static_cast<uint64_t>(b[m] != 0) << m;
-    }
+  // codes of 0 and 1 up to 64 bits as words (bit m of a word is bit m of the code): a
+  // rotation is two shifts. Others byte by byte.
+  uint64_t wa = 0, wb = 0;
+  bool binary = n <= 64;
+  for (size_t m = 0; m < n && binary; ++m) {
+    binary = a[m] <= 1 && b[m] <= 1;
+    wa |= static_cast<uint64_t>(a[m] & 1u) << m;
+    wb |= static_cast<uint64_t>(b[m] & 1u) << m;
+  }
+  if (binary) {
     if (n > 0 && wa == wb) return true;
     const uint64_t mask = n == 64 ? ~uint64_t{0} : (uint64_t{1} << n) - 1;
     for (size_t k = 1; k < n; ++k)
