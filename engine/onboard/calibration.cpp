@@ -1,7 +1,6 @@
 #include "calibration.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 
 namespace beams {
@@ -10,9 +9,9 @@ namespace {
 
 bool Finite(double v) { return std::isfinite(v); }
 
-// the slope of the monotone piecewise cubic at knot i (Fritsch-Carlson: harmonic means
-// inside, a limited three-point formula at the ends, 0 at a local extremum); from the
-// neighbouring knots only, so an evaluation needs no slope of the whole table.
+// the slope of the monotone piecewise cubic at knot i (Fritsch-Carlson: the weighted
+// harmonic mean of the neighbouring secants inside, a limited three-point formula at the
+// ends, 0 at a local extremum); it needs the knots next to i only.
 double PchipSlope(const std::vector<CalibrationKnot>& k, size_t i) {
   const size_t n = k.size();
   if (n < 2) return 0.0;
@@ -78,6 +77,10 @@ bool CodeCalibration::Validate(std::string* why) const {
 }
 
 const CodeCalibration* Calibration::Find(const Code& code) const {
+  // the same bits first (the usual case, and no copy); a valid calibration has one table
+  // per loop, so this is the table the loop comparison would find.
+  for (const CodeCalibration& c : codes)
+    if (c.bits == code.bits) return &c;
   for (const CodeCalibration& c : codes)
     if (SameInLoop(c.bits, code.bits)) return &c;
   return nullptr;
@@ -124,7 +127,7 @@ BiasCorrectionResult Evaluate(const CodeCalibration& t, double window_rad) {
   const double h = k[i + 1].window_rad - k[i].window_rad;
   const double s = (window_rad - k[i].window_rad) / h;
   const double s2 = s * s, s3 = s2 * s;
-  const std::array<double, 2> m = {PchipSlope(k, i), PchipSlope(k, i + 1)};
+  const double m[2] = {PchipSlope(k, i), PchipSlope(k, i + 1)};
   r.bias_rad = (2.0 * s3 - 3.0 * s2 + 1.0) * k[i].bias_rad + (s3 - 2.0 * s2 + s) * h * m[0] +
                (-2.0 * s3 + 3.0 * s2) * k[i + 1].bias_rad + (s3 - s2) * h * m[1];
   r.slope = ((6.0 * s2 - 6.0 * s) * (k[i].bias_rad - k[i + 1].bias_rad)) / h + (3.0 * s2 - 4.0 * s + 1.0) * m[0] +
