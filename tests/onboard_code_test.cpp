@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "engine/onboard/units.h"
 
 namespace beams {
@@ -65,6 +67,46 @@ TEST(Code, RotationsAreDetected) {
   EXPECT_TRUE(IsRotation(*c, FamilyCode(4, 5)));
   EXPECT_FALSE(CheckFamilyDistinct({FamilyCode(4, 5), *c}, &why));
   EXPECT_NE(why.find("same loop"), std::string::npos);
+}
+
+TEST(Code, SameInLoopIsRotationOfPrimitivesForEveryShortCode) {
+  // brute force over every pair of bit strings of 1 to 6 bits: two strings emit the same
+  // loop exactly when one repeated to the common length is a rotation of the other.
+  std::vector<Code> codes;
+  for (size_t n = 1; n <= 6; ++n) {
+    for (unsigned v = 0; v < (1u << n); ++v) {
+      Code c;
+      for (size_t i = 0; i < n; ++i) c.bits.push_back(static_cast<uint8_t>((v >> i) & 1u));
+      codes.push_back(c);
+    }
+  }
+  auto repeated = [](const Code& c, size_t n) {
+    Code r;
+    for (size_t i = 0; i < n; ++i) r.bits.push_back(c.bits[i % c.bits.size()]);
+    return r;
+  };
+  for (const Code& a : codes) {
+    for (const Code& b : codes) {
+      const size_t n = a.bits.size() * b.bits.size();
+      const bool expected = IsRotation(repeated(a, n), repeated(b, n));
+      ASSERT_EQ(SameInLoop(a, b), expected) << BitString(a) << " " << BitString(b);
+      ASSERT_EQ(SameInLoop(a.bits, b.bits), expected) << BitString(a) << " " << BitString(b);
+    }
+  }
+  // long codes, around the 64 bits of a word: every rotation is found, one bit changed is not.
+  for (size_t n : {63, 64, 65, 100}) {
+    Code c;
+    for (size_t i = 0; i < n; ++i) c.bits.push_back(static_cast<uint8_t>((i * i + i / 3) % 5 < 2));
+    for (size_t k = 0; k < n; k += 7) {
+      Code r = c;
+      std::rotate(r.bits.begin(), r.bits.begin() + static_cast<std::ptrdiff_t>(k), r.bits.end());
+      EXPECT_TRUE(IsRotation(c, r)) << n << " " << k;
+      EXPECT_TRUE(SameInLoop(r, c)) << n << " " << k;
+      r.bits[k / 2] ^= 1u;
+      EXPECT_FALSE(IsRotation(c, r)) << n << " " << k;
+      EXPECT_FALSE(SameInLoop(r, c)) << n << " " << k;
+    }
+  }
 }
 
 TEST(Code, ParseRejectsBadText) {

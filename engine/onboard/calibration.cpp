@@ -82,7 +82,7 @@ const CodeCalibration* Calibration::Find(const Code& code) const {
   for (const CodeCalibration& c : codes)
     if (c.bits == code.bits) return &c;
   for (const CodeCalibration& c : codes)
-    if (SameInLoop(Code{c.code, c.bits}, code)) return &c;
+    if (SameInLoop(c.bits, code.bits)) return &c;
   return nullptr;
 }
 
@@ -90,7 +90,7 @@ bool Calibration::Validate(std::string* why) const {
   for (size_t i = 0; i < codes.size(); ++i) {
     if (!codes[i].Validate(why)) return false;
     for (size_t j = 0; j < i; ++j) {
-      if (SameInLoop(Code{codes[j].code, codes[j].bits}, Code{codes[i].code, codes[i].bits})) {
+      if (SameInLoop(codes[j].bits, codes[i].bits)) {
         if (why) *why = codes[i].code + ": expected one table per code, " + codes[j].code + " is the same code";
         return false;
       }
