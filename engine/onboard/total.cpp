@@ -128,6 +128,18 @@ const E* Opaque(const E* table) {
   return table;
 }
 
+// each of `values` in both lanes (a table for Opaque).
+template <size_t N>
+struct alignas(16) LaneTable {
+  V2 v[N];
+};
+template <size_t N>
+constexpr LaneTable<N> BothLanes(const double (&values)[N]) {
+  LaneTable<N> t{};
+  for (size_t i = 0; i < N; ++i) t.v[i] = V2{values[i], values[i]};
+  return t;
+}
+
 // sin and cos of two angles at once (packed), to within an ulp or two for |x| < 1e6:
 // x = n pi/2 + r with |r| <= pi/4 (pi/2 in two parts, Cody-Waite), then the Taylor series
 // of sin to r^15 and of cos to r^16 (truncation below 7e-17 on |r| <= pi/4), by Estrin's
@@ -144,13 +156,7 @@ const E* Opaque(const E* table) {
       1.0, -1.0 / 6, 1.0 / 120, -1.0 / 5040, 1.0 / 362880, -1.0 / 39916800, 1.0 / 6227020800, -1.0 / 1307674368000,
       -0.5, 1.0 / 24, -1.0 / 720, 1.0 / 40320, -1.0 / 3628800, 1.0 / 479001600, -1.0 / 87178291200,
       1.0 / 20922789888000};
-  static constexpr struct alignas(16) Table {
-    V2 v[kCount];
-  } kTable = [] {
-    Table t{};
-    for (int i = 0; i < kCount; ++i) t.v[i] = V2{kValue[i], kValue[i]};
-    return t;
-  }();
+  static constexpr LaneTable<kCount> kTable = BothLanes(kValue);
   const V2* k = Opaque(kTable.v);
   const V2 shifted = x * k[kTwoOverPi] + k[kShift];
   const V2 n = shifted - k[kShift];
@@ -217,13 +223,7 @@ template <int kLanes>
   enum { kOne, kA3, kA5, kA7, kA9, kA11, kTiny, kHalfPi, kPiBits, kCount };
   static constexpr double kValue[kCount] = {1.0,      -1.0 / 3, 1.0 / 5, -1.0 / 7, 1.0 / 9, -1.0 / 11,
                                             std::numeric_limits<double>::min(), 0.5 * kPi, kPi};
-  static constexpr struct alignas(16) Table {
-    V2 v[kCount];
-  } kTable = [] {
-    Table t{};
-    for (int i = 0; i < kCount; ++i) t.v[i] = V2{kValue[i], kValue[i]};
-    return t;
-  }();
+  static constexpr LaneTable<kCount> kTable = BothLanes(kValue);
   const V2* k = Opaque(kTable.v);
   const V2 ax = Abs(x), ay = Abs(y);
   const V2 hi = Max(ax, ay), lo = Min(ax, ay);
