@@ -119,6 +119,27 @@ TEST(Total, RecoversRandomPosesWithRandomBeaconsInAnyOrder) {
 }
 
 
+// the range total.h states: the EUROBOT layout scaled from 1e-10 to 1e10 keeps the heading
+// to 1e-9 rad and the position to 1e-9 of the scale (beyond 1e11 the atan2's single-precision
+// first step overflows).
+TEST(Total, AccurateFromTenNanoToTenGigaScale) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> ux(0.2, 2.8), uy(0.2, 1.8), uh(0.0, kTwoPi);
+  for (double scale : {1e-10, 1e-5, 1.0, 1e5, 1e10}) {
+    Beacons b = kEurobot;
+    for (Eigen::Vector2d& v : b) v *= scale;
+    for (int i = 0; i < 2000; ++i) {
+      const Eigen::Vector2d p = scale * Eigen::Vector2d(ux(rng), uy(rng));
+      const double h = uh(rng);
+      const TotalResult r = Total(b, Bearings(b, p, h));
+      if (r.status == TotalStatus::kOnCircle) continue;
+      ASSERT_TRUE(r.ok()) << "scale " << scale << ": " << r.message;
+      EXPECT_LT(HeadingError(r.heading_rad, h), kHeadingTolerance_rad) << "scale " << scale;
+      EXPECT_LT((r.pos_m - p).norm(), 1e-9 * scale) << "scale " << scale;
+    }
+  }
+}
+
 TEST(Total, ReliabilityIsThePapersOneOverD) {
   for (const Eigen::Vector2d& p : {Eigen::Vector2d(1.0, 0.7), Eigen::Vector2d(2.5, 1.5), Eigen::Vector2d(0.3, 1.9)}) {
     const std::array<double, 3> a = Bearings(kEurobot, p, 0.4);

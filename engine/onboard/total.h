@@ -11,7 +11,9 @@
 // circle, 0 on a line through two beacons. The heading comes from the position and the three
 // bearings. Three bearings always meet modulo pi, so the bearings are reprojected from the
 // fix: a bearing off by more than the tolerance (a half-turn error) makes the set
-// inconsistent. docs/positioning.md "ToTal" has the derivation.
+// inconsistent. Accurate for beacons up to 1e10 m from beacon 2 (beyond 1e11 m the
+// heading's atan2, whose first step is in single precision, overflows).
+// docs/positioning.md "ToTal" has the derivation.
 #pragma once
 
 #include <Eigen/Core>
