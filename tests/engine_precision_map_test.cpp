@@ -61,6 +61,15 @@ CellPrediction PredictCell(const SceneDef& s, const Eigen::Vector2d& centre_m) {
   return c;
 }
 
+// cell k of the map against a pose estimate: RMS (the root of the position block's trace),
+// semi-major axis and heading sigma.
+void ExpectCellIs(const PrecisionMap& m, size_t k, const PoseEstimate& e) {
+  const double rms_m = std::sqrt(e.covariance.topLeftCorner<2, 2>().trace());
+  EXPECT_NEAR(m.rms_mm[k], 1e3 * rms_m, kRelativeTolerance * m.rms_mm[k]);
+  EXPECT_NEAR(m.values_mm[k], 1e3 * e.ellipse.semi_major_m, kRelativeTolerance * m.values_mm[k]);
+  EXPECT_NEAR(m.heading_deg[k], RadToDeg(e.heading_sigma_rad), kRelativeTolerance * m.heading_deg[k]);
+}
+
 // with the bias kept (positioning.bias_correction "none") the cell is the full inverse plus
 // the systematic term of engine/pose.h (SystematicShift, AddSystematic); the RMS error is
 // the square root of the trace of the position block.
@@ -83,10 +92,7 @@ TEST(PrecisionMap, CellsCarryTheSystematicTermOfTheRemainingBias) {
     const Eigen::Vector3d shift = SystematicShift(pose, obs, bias);
     ASSERT_GT(shift.head<2>().norm(), 1e-5);  // the AGC's bias moves the fix by tenths of a mm or more
     AddSystematic(shift, &e);
-    const double rms_m = std::sqrt(e.covariance.topLeftCorner<2, 2>().trace());
-    EXPECT_NEAR(m.rms_mm[k], 1e3 * rms_m, kRelativeTolerance * m.rms_mm[k]);
-    EXPECT_NEAR(m.values_mm[k], 1e3 * e.ellipse.semi_major_m, kRelativeTolerance * m.values_mm[k]);
-    EXPECT_NEAR(m.heading_deg[k], RadToDeg(e.heading_sigma_rad), kRelativeTolerance * m.heading_deg[k]);
+    ExpectCellIs(m, k, e);
     // corrected: no systematic term, the plain inverse.
     EXPECT_NEAR(corrected.rms_mm[k], 1e3 * std::sqrt(trace_without), kRelativeTolerance * corrected.rms_mm[k]);
   }
@@ -122,9 +128,7 @@ TEST(PrecisionMap, CalibratedCellsCarryOneSpreadTermPerBearing) {
     const double spread_trace = e.covariance.topLeftCorner<2, 2>().trace();
     const double common_trace = common.covariance.topLeftCorner<2, 2>().trace();
     ASSERT_GT(std::abs(common_trace - spread_trace), 10 * kRelativeTolerance * spread_trace);
-    EXPECT_NEAR(m.rms_mm[k], 1e3 * std::sqrt(spread_trace), kRelativeTolerance * m.rms_mm[k]);
-    EXPECT_NEAR(m.values_mm[k], 1e3 * e.ellipse.semi_major_m, kRelativeTolerance * m.values_mm[k]);
-    EXPECT_NEAR(m.heading_deg[k], RadToDeg(e.heading_sigma_rad), kRelativeTolerance * m.heading_deg[k]);
+    ExpectCellIs(m, k, e);
   }
 }
 
